@@ -1,0 +1,79 @@
+//! Where meshes come from: OBJ files, the core's built-in shapes, and the spot cow embedded
+//! in the binary (so the default scene needs no files).
+
+use std::path::Path;
+use std::sync::Arc;
+
+use zpipe::{Object, Rotation, Scene, Transform, shapes};
+
+use crate::{Error, obj};
+
+/// The prefix that names a built-in mesh instead of a file.
+pub const BUILTIN_PREFIX: &str = "builtin:";
+
+/// The GAMES101 spot cow (Keenan Crane, public domain), compiled into the binary.
+const SPOT_OBJ: &[u8] = include_bytes!("../../../assets/spot/spot_triangulated_good.obj");
+
+/// The names `builtin:NAME` accepts.
+pub const BUILTIN_MESHES: [&str; 4] = ["cube", "sphere", "plane", "spot"];
+
+/// Loads the mesh a scene or the command line names: `builtin:NAME`, or an OBJ path relative
+/// to `base_dir`.
+///
+/// # Errors
+/// [`Error::Mesh`] for an unknown built-in, and whatever [`obj::load`] reports for files.
+pub fn load_mesh(spec: &str, base_dir: &Path) -> Result<zpipe::Mesh, Error> {
+    match spec.strip_prefix(BUILTIN_PREFIX) {
+        Some("spot") => obj::parse(SPOT_OBJ, Path::new(spec)),
+        Some(name) => shapes::builtin(name).ok_or_else(|| Error::Mesh {
+            file: spec.into(),
+            message: format!("no such built-in mesh (built-ins: {})", BUILTIN_MESHES.join(", ")),
+        }),
+        None => obj::load(&base_dir.join(spec)),
+    }
+}
+
+/// The built-in default scene: GAMES101 assignment 3's spot cow at 700 × 700, lit in view
+/// space with the ambient term once per light (`lighting = "games101"`,
+/// `ambient_per_light = true`); every other value is the scene format's default.
+///
+/// # Panics
+/// Never: the embedded mesh is checked by the tests.
+#[must_use]
+pub fn default_scene() -> Scene {
+    let spot = load_mesh("builtin:spot", Path::new(".")).expect("the embedded spot mesh parses");
+    let cow = Object {
+        transform: Transform {
+            scale: glam::DVec3::splat(2.5),
+            rotation: Rotation { axis: glam::DVec3::Y, degrees: 140.0 },
+            ..Transform::default()
+        },
+        ..Object::new(Arc::new(spot))
+    };
+    let mut scene = Scene::new(vec![cow]);
+    scene.render.lighting = zpipe::Lighting::Games101;
+    scene.render.ambient_per_light = true;
+    scene
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn every_builtin_loads() {
+        for name in BUILTIN_MESHES {
+            assert!(load_mesh(&format!("builtin:{name}"), Path::new(".")).is_ok(), "{name}");
+        }
+        let err = load_mesh("builtin:teapot", Path::new(".")).unwrap_err().to_string();
+        assert_eq!(err, "builtin:teapot: no such built-in mesh (built-ins: cube, sphere, plane, spot)");
+    }
+
+    #[test]
+    fn the_embedded_cow_is_the_games101_mesh() {
+        let spot = load_mesh("builtin:spot", Path::new(".")).unwrap();
+        assert_eq!(spot.triangles().len(), 5856);
+        assert!(spot.has_normals());
+        assert_eq!(default_scene().triangle_count(), 5856);
+    }
+}

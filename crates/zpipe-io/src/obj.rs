@@ -1,0 +1,275 @@
+//! Wavefront OBJ meshes, parsed by `tobj`.
+//!
+//! Polygons are fan-triangulated, relative (negative) indices resolved, points and lines
+//! ignored, texture coordinates read but not used yet. Normals are kept only when *every*
+//! face has them, which is what `normals = "auto"` and `"file"` ask.
+//!
+//! `tobj` reports what went wrong but not where, so two things give errors their line:
+//! the reader is wrapped in a [`LineCounter`] (tobj stops at the first bad line, so the
+//! count is that line), and a face survey checks every face's arity and indices before
+//! `tobj` runs.
+
+use std::io::{BufRead, Read};
+use std::path::Path;
+
+use glam::Vec3;
+use zpipe::{Mesh, MeshError};
+
+use crate::Error;
+
+/// Loads the OBJ file at `path`.
+///
+/// # Errors
+/// [`Error::Io`] if it cannot be read, [`Error::Syntax`] with the line of the first bad
+/// statement, [`Error::Mesh`] for a mesh without triangles or with non-finite coordinates.
+pub fn load(path: &Path) -> Result<Mesh, Error> {
+    let bytes = std::fs::read(path).map_err(|e| Error::io(path, e))?;
+    parse(&bytes, path)
+}
+
+/// Parses OBJ text; `file` names it in errors.
+///
+/// # Errors
+/// As [`load`], without the I/O.
+pub fn parse(bytes: &[u8], file: &Path) -> Result<Mesh, Error> {
+    let survey = survey_faces(bytes).map_err(|(line, message)| Error::Syntax { file: file.into(), line, message })?;
+    let options = tobj::LoadOptions { triangulate: true, ignore_points: true, ignore_lines: true, ..Default::default() };
+    let mut reader = LineCounter::new(bytes);
+    let (models, _materials) = tobj::load_obj_buf(&mut reader, &options, |_| Err(tobj::LoadError::OpenFileFailed))
+        .map_err(|e| Error::Syntax { file: file.into(), line: reader.line(), message: describe(e) })?;
+    let mesh_error = |e: MeshError| mesh_error(bytes, file, e);
+
+    let (mut positions, mut triangles, mut normals, mut normal_triangles) = (vec![], vec![], vec![], vec![]);
+    for model in &models {
+        let m = &model.mesh;
+        let (base, normal_base) = (positions.len() as u32, normals.len() as u32);
+        positions.extend(m.positions.chunks_exact(3).map(|p| Vec3::new(p[0], p[1], p[2])));
+        triangles.extend(m.indices.chunks_exact(3).map(|t| [t[0] + base, t[1] + base, t[2] + base]));
+        if survey.every_face_has_normals {
+            normals.extend(m.normals.chunks_exact(3).map(|n| Vec3::new(n[0], n[1], n[2])));
+            let nt = m.normal_indices.chunks_exact(3);
+            normal_triangles.extend(nt.map(|t| [t[0] + normal_base, t[1] + normal_base, t[2] + normal_base]));
+        }
+    }
+    let mesh = Mesh::new(positions, triangles).map_err(mesh_error)?;
+    if survey.every_face_has_normals {
+        return mesh.with_normals(normals, normal_triangles).map_err(mesh_error);
+    }
+    Ok(mesh)
+}
+
+/// What the face survey learned.
+struct Survey {
+    every_face_has_normals: bool,
+}
+
+/// Checks every `f` statement: at least three vertices, and every index in range (OBJ
+/// indices start at 1; negative ones count back from the last element defined so far).
+fn survey_faces(bytes: &[u8]) -> Result<Survey, (usize, String)> {
+    let total = count_elements(bytes);
+    let mut seen = [0usize; 3];
+    let mut every_face_has_normals = true;
+    for (number, line) in lines(bytes) {
+        let mut words = line.split(|b| b.is_ascii_whitespace()).filter(|w| !w.is_empty());
+        match words.next() {
+            Some(b"v") => seen[0] += 1,
+            Some(b"vt") => seen[1] += 1,
+            Some(b"vn") => seen[2] += 1,
+            Some(b"f") => {
+                let corners: Vec<&[u8]> = words.collect();
+                if corners.len() < 3 {
+                    return Err((number, format!("a face needs at least 3 vertices, this one has {}", corners.len())));
+                }
+                for corner in corners {
+                    let parts: Vec<&[u8]> = corner.split(|&b| b == b'/').collect();
+                    every_face_has_normals &= parts.get(2).is_some_and(|p| !p.is_empty());
+                    for (kind, part) in parts.iter().enumerate().take(3).filter(|(_, p)| !p.is_empty()) {
+                        check_index(part, kind, seen[kind], total[kind]).map_err(|m| (number, m))?;
+                    }
+                }
+            }
+            _ => {}
+        }
+    }
+    Ok(Survey { every_face_has_normals })
+}
+
+const ELEMENT_NAMES: [&str; 3] = ["vertex", "texture coordinate", "normal"];
+
+/// Checks one index of kind `kind` (0: v, 1: vt, 2: vn) against the elements defined so far
+/// (`seen`) and in the whole file (`total`).
+fn check_index(text: &[u8], kind: usize, seen: usize, total: usize) -> Result<(), String> {
+    let name = ELEMENT_NAMES[kind];
+    let shown = String::from_utf8_lossy(text);
+    let index: i64 = shown.parse().map_err(|_| format!("bad {name} index {shown:?} in a face"))?;
+    let valid = match index {
+        0 => false,
+        i if i > 0 => i as u64 <= total as u64,
+        i => i.unsigned_abs() <= seen as u64,
+    };
+    if valid {
+        return Ok(());
+    }
+    let range = if index < 0 { format!("{seen} defined so far") } else { format!("{total} in the file") };
+    Err(format!("{name} index {index} is out of range ({range}; OBJ indices start at 1)"))
+}
+
+/// The number of `v`, `vt` and `vn` statements in the file.
+fn count_elements(bytes: &[u8]) -> [usize; 3] {
+    let mut counts = [0; 3];
+    for (_, line) in lines(bytes) {
+        let head = line.split(|b| b.is_ascii_whitespace()).find(|w| !w.is_empty());
+        match head {
+            Some(b"v") => counts[0] += 1,
+            Some(b"vt") => counts[1] += 1,
+            Some(b"vn") => counts[2] += 1,
+            _ => {}
+        }
+    }
+    counts
+}
+
+/// Lines with their 1-based numbers.
+fn lines(bytes: &[u8]) -> impl Iterator<Item = (usize, &[u8])> {
+    bytes.split(|&b| b == b'\n').enumerate().map(|(i, l)| (i + 1, l))
+}
+
+/// The first `v` line with a coordinate that parses as NaN or infinity.
+fn first_non_finite_vertex_line(bytes: &[u8]) -> Option<usize> {
+    lines(bytes).find_map(|(number, line)| {
+        let text = std::str::from_utf8(line).ok()?;
+        let mut words = text.split_whitespace();
+        (words.next() == Some("v") && words.take(3).any(|w| w.parse::<f32>().is_ok_and(|x| !x.is_finite())))
+            .then_some(number)
+    })
+}
+
+/// A mesh-level error, with a line where one can be found.
+fn mesh_error(bytes: &[u8], file: &Path, e: MeshError) -> Error {
+    let line = match e {
+        MeshError::NonFinitePosition { .. } => first_non_finite_vertex_line(bytes),
+        _ => None,
+    };
+    match (line, e) {
+        (Some(line), _) => Error::Syntax { file: file.into(), line, message: "vertex coordinate is not a finite number".into() },
+        (None, MeshError::NoTriangles) => Error::Mesh { file: file.into(), message: "no triangles (no face has 3 or more vertices)".into() },
+        (None, e) => Error::Mesh { file: file.into(), message: e.to_string() },
+    }
+}
+
+fn describe(e: tobj::LoadError) -> String {
+    use tobj::LoadError as E;
+    match e {
+        E::ReadError => "not a text file (invalid UTF-8)".into(),
+        E::PositionParseError => "bad vertex: expected `v x y z` with 3 numbers".into(),
+        E::NormalParseError => "bad normal: expected `vn x y z` with 3 numbers".into(),
+        E::TexcoordParseError => "bad texture coordinate: expected `vt u v` with numbers".into(),
+        E::FaceParseError => "bad face: expected vertex references like 1, 1/2, 1//3 or 1/2/3".into(),
+        E::ScalingByZeroError => "vertex weight w is 0".into(),
+        E::ColorParseError => "bad vertex: expected `v x y z` or `v x y z r g b`".into(),
+        other => other.to_string(),
+    }
+}
+
+/// A reader that counts the lines `tobj` has consumed, to say where it stopped.
+pub struct LineCounter<'a> {
+    inner: &'a [u8],
+    newlines: usize,
+    last: u8,
+}
+
+impl<'a> LineCounter<'a> {
+    fn new(inner: &'a [u8]) -> Self {
+        Self { inner, newlines: 0, last: b'\n' }
+    }
+
+    /// The 1-based number of the last line read (the one a parse error is on).
+    fn line(&self) -> usize {
+        self.newlines + usize::from(self.last != b'\n')
+    }
+}
+
+impl Read for LineCounter<'_> {
+    fn read(&mut self, buf: &mut [u8]) -> std::io::Result<usize> {
+        let n = self.inner.len().min(buf.len());
+        buf[..n].copy_from_slice(&self.inner[..n]);
+        self.consume(n);
+        Ok(n)
+    }
+}
+
+impl BufRead for LineCounter<'_> {
+    fn fill_buf(&mut self) -> std::io::Result<&[u8]> {
+        Ok(self.inner)
+    }
+
+    fn consume(&mut self, amount: usize) {
+        let (taken, rest) = self.inner.split_at(amount);
+        self.newlines += taken.iter().filter(|&&b| b == b'\n').count();
+        self.last = taken.last().copied().unwrap_or(self.last);
+        self.inner = rest;
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn parse_str(text: &str) -> Result<Mesh, Error> {
+        parse(text.as_bytes(), Path::new("m.obj"))
+    }
+
+    fn error_of(text: &str) -> String {
+        parse_str(text).unwrap_err().to_string()
+    }
+
+    #[test]
+    fn polygons_are_fanned_and_relative_indices_resolved() {
+        let mesh = parse_str("v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nf -4 -3 -2 -1\n").unwrap();
+        assert_eq!(mesh.triangles().len(), 2);
+        assert!(!mesh.has_normals());
+    }
+
+    #[test]
+    fn normals_count_only_when_every_face_has_them() {
+        let with = "v 0 0 0\nv 1 0 0\nv 0 1 0\nvn 0 0 1\nf 1//1 2//1 3//1\n";
+        assert!(parse_str(with).unwrap().has_normals());
+        let partly = format!("{with}v 0 0 1\nf 1 2 4\n");
+        assert!(!parse_str(&partly).unwrap().has_normals());
+    }
+
+    #[test]
+    fn groups_are_merged_into_one_mesh() {
+        let text = "o a\nv 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\no b\nv 0 0 1\nf 1 2 4\n";
+        let mesh = parse_str(text).unwrap();
+        assert_eq!(mesh.triangles().len(), 2);
+        let [a, b, c] = mesh.triangles()[1].map(|i| mesh.positions()[i as usize]);
+        assert_eq!([a, b, c], [Vec3::ZERO, Vec3::X, Vec3::Z]);
+    }
+
+    #[test]
+    fn errors_name_the_line() {
+        assert_eq!(error_of("v 0 0 0\nv 1 0 zero\n"), "m.obj:2: bad vertex: expected `v x y z` with 3 numbers");
+        assert_eq!(
+            error_of("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 4\n"),
+            "m.obj:4: vertex index 4 is out of range (3 in the file; OBJ indices start at 1)"
+        );
+        assert_eq!(
+            error_of("v 0 0 0\nv 1 0 0\nv 0 1 0\n\nf 0 1 2\n"),
+            "m.obj:5: vertex index 0 is out of range (3 in the file; OBJ indices start at 1)"
+        );
+        assert_eq!(
+            error_of("v 0 0 0\nf -2 -1 -1\nv 1 0 0\n"),
+            "m.obj:2: vertex index -2 is out of range (1 defined so far; OBJ indices start at 1)"
+        );
+        assert_eq!(error_of("v 0 0 0\nv 1 0 0\nf 1 2\n"), "m.obj:3: a face needs at least 3 vertices, this one has 2");
+        assert_eq!(error_of("v 0 0 0\nv nan 0 0\nv 0 1 0\nf 1 2 3\n"), "m.obj:2: vertex coordinate is not a finite number");
+        assert_eq!(error_of("# nothing\nv 0 0 0\n"), "m.obj: no triangles (no face has 3 or more vertices)");
+        assert_eq!(error_of("v 0 0 0\nf 1/x 1 1\n"), "m.obj:2: bad texture coordinate index \"x\" in a face");
+    }
+
+    #[test]
+    fn the_line_counter_counts_a_last_line_without_newline() {
+        assert_eq!(error_of("v 0 0 0\nv 1 0 0\nv 1 x"), "m.obj:3: bad vertex: expected `v x y z` with 3 numbers");
+    }
+}

@@ -1,0 +1,193 @@
+//! Stage 2a, clipping in homogeneous clip space (Sutherland–Hodgman).
+//!
+//! In: the three [`ClipVertex`]es of a triangle. Out: nothing (culled by a plane), the
+//! triangle unchanged (the common case), or a convex polygon of up to [`MAX_POLYGON`]
+//! vertices that the setup stage fans into triangles.
+//!
+//! Planes: near `z ≥ −w` and far `z ≤ w` exactly as OpenGL (no depth clamp), and, for `x`
+//! and `y`, a guard band [`GUARD_BAND_PX`] pixels beyond the viewport instead of the
+//! viewport's own edges. Triangles that cross the viewport edge are therefore not cut (the
+//! rasterizer clamps its bounding box instead); only huge ones are, to keep snapped
+//! coordinates inside the fixed-point budget.
+//!
+//! Every intersection is computed from the inside vertex towards the outside one, so two
+//! triangles sharing an edge produce bit-identical new vertices on it and stay watertight.
+
+use glam::{Vec2, Vec4};
+
+use crate::fixed::GUARD_BAND_PX;
+use crate::shader::{ClipVertex, Varyings};
+
+/// Planes a triangle may be clipped against.
+const PLANES: usize = 6;
+
+/// A triangle clipped by every plane grows by at most one vertex per plane.
+pub const MAX_POLYGON: usize = 3 + PLANES;
+
+/// The clip volume of one viewport: the near and far planes plus the x/y guard band.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ClipVolume {
+    /// `|x| ≤ guard.x · w` and `|y| ≤ guard.y · w` keep a vertex inside the guard band.
+    guard: Vec2,
+}
+
+impl ClipVolume {
+    /// The clip volume for a viewport of `width × height` pixels.
+    #[must_use]
+    pub fn new(width: u32, height: u32) -> Self {
+        // x_window = (x/w + 1) · width/2 stays within [−G, width + G] ⇔ |x/w| ≤ 1 + 2G/width.
+        let factor = |side: u32| 1.0 + 2.0 * GUARD_BAND_PX / side as f32;
+        Self { guard: Vec2::new(factor(width), factor(height)) }
+    }
+
+    /// Signed distances to the planes (near, far, left, right, bottom, top); `≥ 0` is inside.
+    #[inline]
+    fn distances(&self, p: Vec4) -> [f32; PLANES] {
+        let (gx, gy) = (self.guard.x * p.w, self.guard.y * p.w);
+        [p.z + p.w, p.w - p.z, p.x + gx, gx - p.x, p.y + gy, gy - p.y]
+    }
+
+    /// One bit per plane the point is outside of; a NaN distance counts as outside.
+    #[inline]
+    #[must_use]
+    pub fn outcode(&self, p: Vec4) -> u8 {
+        self.distances(p).iter().enumerate().fold(0, |code, (i, &d)| code | (u8::from(!(d >= 0.0)) << i))
+    }
+}
+
+/// What clipping made of a triangle.
+#[derive(Clone, Copy, Debug)]
+pub enum Clipped<V> {
+    /// Entirely outside one plane: nothing to draw.
+    Outside,
+    /// Entirely inside every plane: draw it as it is.
+    Inside,
+    /// Crossing planes: draw this convex polygon instead.
+    Polygon(Polygon<V>),
+}
+
+/// A convex polygon in clip space, vertices in the triangle's winding order.
+#[derive(Clone, Copy, Debug)]
+pub struct Polygon<V> {
+    vertices: [ClipVertex<V>; MAX_POLYGON],
+    len: usize,
+}
+
+impl<V: Varyings> Polygon<V> {
+    /// The vertices in order.
+    #[must_use]
+    pub fn vertices(&self) -> &[ClipVertex<V>] {
+        &self.vertices[..self.len]
+    }
+
+    fn push(&mut self, v: ClipVertex<V>) {
+        self.vertices[self.len] = v;
+        self.len += 1;
+    }
+}
+
+/// Clips one triangle against the clip volume. A triangle with a NaN or infinite coordinate
+/// has no meaningful inside and is dropped.
+#[must_use]
+pub fn clip_triangle<V: Varyings>(volume: &ClipVolume, tri: &[ClipVertex<V>; 3]) -> Clipped<V> {
+    if !tri.iter().all(|v| v.position.is_finite()) {
+        return Clipped::Outside;
+    }
+    let codes = tri.map(|v| volume.outcode(v.position));
+    if codes[0] & codes[1] & codes[2] != 0 {
+        return Clipped::Outside;
+    }
+    let crossed = codes[0] | codes[1] | codes[2];
+    if crossed == 0 {
+        return Clipped::Inside;
+    }
+    let mut poly = Polygon { vertices: [tri[0]; MAX_POLYGON], len: 0 };
+    tri.iter().for_each(|&v| poly.push(v));
+    for plane in (0..PLANES).filter(|p| crossed & (1 << p) != 0) {
+        poly = clip_polygon(volume, &poly, plane);
+        if poly.len < 3 {
+            return Clipped::Outside;
+        }
+    }
+    Clipped::Polygon(poly)
+}
+
+/// One Sutherland–Hodgman pass: the part of `poly` inside `plane`.
+fn clip_polygon<V: Varyings>(volume: &ClipVolume, poly: &Polygon<V>, plane: usize) -> Polygon<V> {
+    let mut out = Polygon { vertices: poly.vertices, len: 0 };
+    let verts = poly.vertices();
+    for (i, &a) in verts.iter().enumerate() {
+        let b = verts[(i + 1) % verts.len()];
+        let (da, db) = (volume.distances(a.position)[plane], volume.distances(b.position)[plane]);
+        let (a_in, b_in) = (da >= 0.0, db >= 0.0);
+        if a_in {
+            out.push(a);
+        }
+        if a_in != b_in {
+            out.push(if a_in { intersect(a, da, b, db) } else { intersect(b, db, a, da) });
+        }
+    }
+    out
+}
+
+/// The point where the edge from `inside` (distance `d_in ≥ 0`) to `outside` (`d_out < 0`)
+/// meets the plane.
+fn intersect<V: Varyings>(inside: ClipVertex<V>, d_in: f32, outside: ClipVertex<V>, d_out: f32) -> ClipVertex<V> {
+    let t = d_in / (d_in - d_out);
+    ClipVertex {
+        position: inside.position + (outside.position - inside.position) * t,
+        varyings: V::lerp(inside.varyings, outside.varyings, t),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn vertex(x: f32, y: f32, z: f32, w: f32) -> ClipVertex<f32> {
+        ClipVertex { position: Vec4::new(x, y, z, w), varyings: z }
+    }
+
+    #[test]
+    fn triangles_inside_are_untouched_and_outside_are_dropped() {
+        let volume = ClipVolume::new(100, 100);
+        let inside = [vertex(0.0, 0.0, 0.0, 1.0), vertex(1.0, 0.0, 0.0, 1.0), vertex(0.0, 1.0, 0.0, 1.0)];
+        assert!(matches!(clip_triangle(&volume, &inside), Clipped::Inside));
+        let behind = [vertex(0.0, 0.0, -2.0, 1.0), vertex(1.0, 0.0, -2.0, 1.0), vertex(0.0, 1.0, -3.0, 1.0)];
+        assert!(matches!(clip_triangle(&volume, &behind), Clipped::Outside));
+    }
+
+    #[test]
+    fn the_near_plane_cuts_a_crossing_triangle_into_a_quad() {
+        let volume = ClipVolume::new(100, 100);
+        let tri = [vertex(0.0, 0.0, -3.0, 1.0), vertex(1.0, 0.0, 0.0, 1.0), vertex(0.0, 1.0, 0.0, 1.0)];
+        let Clipped::Polygon(poly) = clip_triangle(&volume, &tri) else { panic!("expected a polygon") };
+        assert_eq!(poly.vertices().len(), 4);
+        for v in poly.vertices() {
+            assert!(v.position.z >= -v.position.w - 1e-6);
+            assert_eq!(v.varyings, v.position.z, "varyings follow the position");
+        }
+    }
+
+    #[test]
+    fn a_shared_edge_is_cut_at_the_same_point_from_both_sides() {
+        let volume = ClipVolume::new(100, 100);
+        let (a, b) = (vertex(0.3, 0.1, -5.0, 1.0), vertex(0.2, 0.7, 0.5, 1.0));
+        let left = [a, b, vertex(-0.5, 0.0, 0.0, 1.0)];
+        let right = [b, a, vertex(0.9, 0.2, 0.0, 1.0)];
+        let points = |tri| match clip_triangle(&volume, &tri) {
+            Clipped::Polygon(p) => p.vertices().iter().map(|v| v.position).collect::<Vec<_>>(),
+            _ => panic!("expected a polygon"),
+        };
+        let (l, r) = (points(left), points(right));
+        let on_plane = |ps: &[Vec4]| ps.iter().copied().filter(|p| (p.z + p.w).abs() < 1e-6).collect::<Vec<_>>();
+        assert!(on_plane(&l).iter().any(|p| on_plane(&r).contains(p)), "{l:?} vs {r:?}");
+    }
+
+    #[test]
+    fn nan_positions_are_outside() {
+        let volume = ClipVolume::new(10, 10);
+        assert_eq!(volume.outcode(Vec4::new(0.0, 0.0, 0.0, f32::NAN)), 0b11_1111);
+        assert_eq!(volume.outcode(Vec4::new(f32::NAN, 0.0, 0.0, 1.0)), 0b00_1100, "x planes only");
+    }
+}

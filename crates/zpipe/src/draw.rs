@@ -1,0 +1,308 @@
+//! The draw call: a render pass, run through the stages in pipeline order.
+//!
+//! ```text
+//! vertex::process      Draw.vertices  → ClipVertex         (per vertex, parallel)
+//! assemble + clip      [ClipVertex; 3] → Clipped            (per triangle, parallel chunks)
+//! setup                Clipped        → TriangleSetup       (divide, viewport, snap, cull)
+//! bin                  TriangleSetup  → Bins                (per chunk)
+//! raster + fragment    Bins           → Framebuffer tiles   (per tile, parallel)
+//! ```
+//!
+//! Work is split into chunks of triangles and tiles of pixels; chunks are concatenated in
+//! order and each tile walks them in order, so every pixel sees its fragments in drawing
+//! order whatever the thread count or tile size.
+
+use rayon::prelude::*;
+
+use crate::Error;
+use crate::bin::{Bins, TileGrid};
+use crate::clip::{ClipVolume, Clipped, clip_triangle};
+use crate::framebuffer::{Framebuffer, PixelRect};
+use crate::setup::{TriangleSetup, setup_triangle};
+use crate::shader::{ClipVertex, Shader, Varyings};
+use crate::state::{Clear, CullMode, RasterState};
+use crate::{raster, raster_ref, vertex};
+
+/// Triangles per unit of parallel triangle processing.
+const TRIANGLES_PER_CHUNK: usize = 2048;
+
+/// Vertices and the triangles that index them: the input of vertex processing.
+#[derive(Clone, Debug, PartialEq)]
+pub struct VertexBuffer<T> {
+    vertices: Vec<T>,
+    triangles: Vec<[u32; 3]>,
+}
+
+impl<T> VertexBuffer<T> {
+    /// A vertex buffer of `triangles`, three indices into `vertices` each.
+    ///
+    /// # Errors
+    /// [`Error::VertexIndex`] if a triangle refers past the end of `vertices`.
+    pub fn new(vertices: Vec<T>, triangles: Vec<[u32; 3]>) -> Result<Self, Error> {
+        let len = vertices.len();
+        let bad = triangles.iter().enumerate().find_map(|(t, tri)| tri.iter().find(|&&i| i as usize >= len).map(|&i| (t, i)));
+        match bad {
+            Some((triangle, index)) => Err(Error::VertexIndex { triangle, index, len }),
+            None => Ok(Self { vertices, triangles }),
+        }
+    }
+
+    /// The vertices.
+    #[must_use]
+    pub fn vertices(&self) -> &[T] {
+        &self.vertices
+    }
+
+    /// The triangles, as indices into [`VertexBuffer::vertices`].
+    #[must_use]
+    pub fn triangles(&self) -> &[[u32; 3]] {
+        &self.triangles
+    }
+}
+
+/// One vertex buffer drawn with one shader.
+pub struct Draw<'a, S: Shader> {
+    shader: &'a S,
+    vertices: &'a [S::Vertex],
+    triangles: &'a [[u32; 3]],
+}
+
+impl<S: Shader> Clone for Draw<'_, S> {
+    fn clone(&self) -> Self {
+        *self
+    }
+}
+
+impl<S: Shader> Copy for Draw<'_, S> {}
+
+impl<'a, S: Shader> Draw<'a, S> {
+    /// A draw of `buffer`'s triangles with `shader`.
+    #[must_use]
+    pub fn new(shader: &'a S, buffer: &'a VertexBuffer<S::Vertex>) -> Self {
+        Self { shader, vertices: &buffer.vertices, triangles: &buffer.triangles }
+    }
+
+    /// The number of triangles.
+    #[must_use]
+    pub fn triangle_count(&self) -> usize {
+        self.triangles.len()
+    }
+}
+
+/// One triangle of one draw of a pass.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct TriangleRef {
+    /// Index into the pass's draws.
+    pub draw: u32,
+    /// Index into that draw's triangles.
+    pub triangle: u32,
+}
+
+/// The order in which a pass submits its triangles.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Order<'a> {
+    /// Draws in order, each draw's triangles in order.
+    Submission,
+    /// Exactly these triangles in this order (the painter's algorithm sorts them).
+    Explicit(&'a [TriangleRef]),
+}
+
+/// A render pass: optionally clear, then draw.
+pub struct Pass<'a, S: Shader> {
+    /// The draws, all with shaders of one type.
+    pub draws: &'a [Draw<'a, S>],
+    /// Which of their triangles to submit, in which order.
+    pub order: Order<'a>,
+    /// Culling and depth.
+    pub state: RasterState,
+    /// Values written to every pixel first, if any.
+    pub clear: Option<Clear>,
+}
+
+impl<S: Shader> Pass<'_, S> {
+    fn validate(&self) -> Result<(), Error> {
+        let Order::Explicit(refs) = self.order else { return Ok(()) };
+        let valid = |r: &TriangleRef| {
+            self.draws.get(r.draw as usize).is_some_and(|d| (r.triangle as usize) < d.triangles.len())
+        };
+        match refs.iter().position(|r| !valid(r)) {
+            Some(index) => Err(Error::TriangleRef { index }),
+            None => Ok(()),
+        }
+    }
+}
+
+/// Which rasterizer turns triangles into fragments.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum Rasterizer {
+    /// Tiled, parallel, incremental: the fast path.
+    #[default]
+    Tiled,
+    /// [`crate::raster_ref`]: scalar, one thread, the oracle.
+    Reference,
+}
+
+/// A contiguous run of the pass's triangle stream.
+#[derive(Clone, Copy, Debug, Default)]
+enum Span {
+    /// Nothing (a chunk not used by the current pass).
+    #[default]
+    Empty,
+    /// Triangles `start..end` of one draw.
+    Draw { draw: u32, start: usize, end: usize },
+    /// Entries `start..end` of an explicit order.
+    Refs { start: usize, end: usize },
+}
+
+/// One chunk of triangle processing, kept from frame to frame.
+#[derive(Debug)]
+struct Chunk<V> {
+    span: Span,
+    triangles: Vec<TriangleSetup<V>>,
+    bins: Bins,
+}
+
+impl<V> Default for Chunk<V> {
+    fn default() -> Self {
+        Self { span: Span::Empty, triangles: Vec::new(), bins: Bins::default() }
+    }
+}
+
+/// The pipeline's working memory: everything a pass needs between stages, reused by the
+/// next pass so that steady-state frames do not allocate.
+#[derive(Debug)]
+pub struct Pipeline<V> {
+    rasterizer: Rasterizer,
+    shaded: Vec<Vec<ClipVertex<V>>>,
+    chunks: Vec<Chunk<V>>,
+    active_chunks: usize,
+}
+
+impl<V: Varyings> Pipeline<V> {
+    /// A pipeline that rasterizes with `rasterizer`.
+    #[must_use]
+    pub fn new(rasterizer: Rasterizer) -> Self {
+        Self { rasterizer, shaded: Vec::new(), chunks: Vec::new(), active_chunks: 0 }
+    }
+
+    /// Runs `pass` into `target`.
+    ///
+    /// # Errors
+    /// [`Error::TriangleRef`] if an explicit order names a triangle the draws do not have.
+    pub fn run<S: Shader<Varyings = V>>(&mut self, target: &mut Framebuffer, pass: &Pass<'_, S>) -> Result<(), Error> {
+        pass.validate()?;
+        self.process_vertices(pass);
+        self.plan_chunks(pass);
+        self.process_triangles(pass, target.rect(), TileGrid::of(target));
+        self.rasterize(target, pass);
+        Ok(())
+    }
+
+    /// Stage 1: shade every vertex of every draw once.
+    fn process_vertices<S: Shader<Varyings = V>>(&mut self, pass: &Pass<'_, S>) {
+        if self.shaded.len() < pass.draws.len() {
+            self.shaded.resize_with(pass.draws.len(), Vec::new);
+        }
+        for (draw, out) in pass.draws.iter().zip(&mut self.shaded) {
+            vertex::process(draw.shader, draw.vertices, out);
+        }
+    }
+
+    /// Cuts the pass's triangle stream into chunks, in order.
+    fn plan_chunks<S: Shader<Varyings = V>>(&mut self, pass: &Pass<'_, S>) {
+        let chunks = &mut self.chunks;
+        let mut used = 0;
+        let mut push = |span| {
+            if chunks.len() == used {
+                chunks.push(Chunk::default());
+            }
+            chunks[used].span = span;
+            used += 1;
+        };
+        let split = |len: usize| (0..len).step_by(TRIANGLES_PER_CHUNK).map(move |s| (s, (s + TRIANGLES_PER_CHUNK).min(len)));
+        match pass.order {
+            Order::Submission => {
+                for (draw, d) in pass.draws.iter().enumerate() {
+                    split(d.triangles.len()).for_each(|(start, end)| push(Span::Draw { draw: draw as u32, start, end }));
+                }
+            }
+            Order::Explicit(refs) => split(refs.len()).for_each(|(start, end)| push(Span::Refs { start, end })),
+        }
+        self.active_chunks = used;
+    }
+
+    /// Stages 2 and 3: assemble, clip, set up and bin every triangle, chunks in parallel.
+    fn process_triangles<S: Shader<Varyings = V>>(&mut self, pass: &Pass<'_, S>, viewport: PixelRect, grid: TileGrid) {
+        let volume = ClipVolume::new(viewport.x1, viewport.y1);
+        let cull = pass.state.cull;
+        let shaded = &self.shaded;
+        self.chunks[..self.active_chunks].par_iter_mut().for_each(|chunk| {
+            chunk.triangles.clear();
+            let mut emit = |draw: u32, triangle: usize| {
+                let [a, b, c] = pass.draws[draw as usize].triangles[triangle];
+                let vertices = &shaded[draw as usize];
+                let tri = [vertices[a as usize], vertices[b as usize], vertices[c as usize]];
+                process_triangle(tri, &volume, viewport, cull, draw, &mut chunk.triangles);
+            };
+            match (chunk.span, pass.order) {
+                (Span::Draw { draw, start, end }, _) => (start..end).for_each(|t| emit(draw, t)),
+                (Span::Refs { start, end }, Order::Explicit(refs)) => {
+                    refs[start..end].iter().for_each(|r| emit(r.draw, r.triangle as usize));
+                }
+                (Span::Empty, _) | (Span::Refs { .. }, Order::Submission) => {
+                    unreachable!("plan_chunks gives every active chunk a span of this pass")
+                }
+            }
+            chunk.bins.fill(grid, &chunk.triangles);
+        });
+    }
+
+    /// Stages 4 and 5: rasterize and shade, writing the framebuffer.
+    fn rasterize<S: Shader<Varyings = V>>(&self, target: &mut Framebuffer, pass: &Pass<'_, S>) {
+        let chunks = &self.chunks[..self.active_chunks];
+        let depth = pass.state.depth;
+        let shader_of = |tri: &TriangleSetup<V>| pass.draws[tri.draw as usize].shader;
+        match self.rasterizer {
+            Rasterizer::Tiled => target.tiles_mut().for_each(|mut tile| {
+                if let Some(clear) = pass.clear {
+                    tile.clear(clear);
+                }
+                for chunk in chunks {
+                    for &t in chunk.bins.tile(tile.index) {
+                        let tri = &chunk.triangles[t as usize];
+                        raster::rasterize(&mut tile, tri, shader_of(tri), depth);
+                    }
+                }
+            }),
+            Rasterizer::Reference => {
+                if let Some(clear) = pass.clear {
+                    target.clear(clear);
+                }
+                for tri in chunks.iter().flat_map(|c| &c.triangles) {
+                    raster_ref::rasterize(target, tri, shader_of(tri), depth);
+                }
+            }
+        }
+    }
+}
+
+/// Triangle processing for one assembled triangle: clip, then set up what survives.
+fn process_triangle<V: Varyings>(
+    tri: [ClipVertex<V>; 3],
+    volume: &ClipVolume,
+    viewport: PixelRect,
+    cull: CullMode,
+    draw: u32,
+    out: &mut Vec<TriangleSetup<V>>,
+) {
+    match clip_triangle(volume, &tri) {
+        Clipped::Outside => {}
+        Clipped::Inside => out.extend(setup_triangle(tri, viewport, cull, draw)),
+        Clipped::Polygon(polygon) => {
+            let v = polygon.vertices();
+            for i in 1..v.len() - 1 {
+                out.extend(setup_triangle([v[0], v[i], v[i + 1]], viewport, cull, draw));
+            }
+        }
+    }
+}

@@ -1,0 +1,54 @@
+//! The library's one error type.
+
+use crate::camera::CameraError;
+use crate::fixed::MAX_IMAGE_SIZE;
+use crate::mesh::MeshError;
+
+/// Everything that can go wrong in `zpipe`, split by who is at fault.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum Error {
+    // The caller asked for something the pipeline cannot do.
+    /// An image side outside `1..=MAX_IMAGE_SIZE`.
+    #[error("image size {width}×{height} is outside 1..={MAX_IMAGE_SIZE}")]
+    ImageSize {
+        /// Requested width.
+        width: u32,
+        /// Requested height.
+        height: u32,
+    },
+    /// A tile size that is not a power of two in `8..=1024`.
+    #[error("tile size {0} is not a power of two in 8..=1024")]
+    TileSize(u32),
+    /// A sample count the pipeline does not implement.
+    #[error("{0} samples per pixel are not supported (only 1)")]
+    Samples(u32),
+    /// A vertex buffer whose triangles refer past its vertices.
+    #[error("triangle {triangle} uses vertex {index}, but there are only {len}")]
+    VertexIndex {
+        /// 0-based triangle.
+        triangle: usize,
+        /// The bad index.
+        index: u32,
+        /// Number of vertices.
+        len: usize,
+    },
+    /// An explicit triangle order naming a triangle the pass does not have.
+    #[error("entry {index} of the triangle order names a triangle the pass does not have")]
+    TriangleRef {
+        /// 0-based entry of the order.
+        index: usize,
+    },
+
+    // The scene's data cannot be rendered.
+    /// An object's mesh is unusable.
+    #[error("object {object}: {source}")]
+    Mesh {
+        /// 0-based object index.
+        object: usize,
+        /// What is wrong with the mesh.
+        source: MeshError,
+    },
+    /// The camera is unusable.
+    #[error("camera: {0}")]
+    Camera(#[from] CameraError),
+}

@@ -1,0 +1,255 @@
+//! The framebuffer: colour and depth, stored tile by tile.
+//!
+//! Each tile of `tile_size × tile_size` pixels is one contiguous block of both buffers, so
+//! the raster stage hands every worker thread a disjoint `&mut` tile ([`Framebuffer::tiles_mut`])
+//! that stays in its cache, and no two threads ever share a pixel. Tiles on the right and
+//! bottom border are padded to full size; their padding is never covered, because triangle
+//! bounding boxes are clamped to the image.
+
+use glam::Vec3;
+use rayon::prelude::*;
+
+use crate::Error;
+use crate::fixed::MAX_IMAGE_SIZE;
+use crate::state::Clear;
+
+/// The default tile side in pixels (llvmpipe uses 64 too).
+pub const DEFAULT_TILE_SIZE: u32 = 64;
+
+/// A half-open rectangle of pixels `[x0, x1) × [y0, y1)`, row 0 at the top.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct PixelRect {
+    /// First column.
+    pub x0: u32,
+    /// First row.
+    pub y0: u32,
+    /// One past the last column.
+    pub x1: u32,
+    /// One past the last row.
+    pub y1: u32,
+}
+
+impl PixelRect {
+    /// The overlap of two rectangles, or `None` when they do not overlap.
+    #[must_use]
+    pub fn intersect(self, other: Self) -> Option<Self> {
+        let r = Self {
+            x0: self.x0.max(other.x0),
+            y0: self.y0.max(other.y0),
+            x1: self.x1.min(other.x1),
+            y1: self.y1.min(other.y1),
+        };
+        (r.x0 < r.x1 && r.y0 < r.y1).then_some(r)
+    }
+}
+
+/// Colour (linear RGB, `f32`) and window depth for every pixel of an image.
+#[derive(Clone, Debug)]
+pub struct Framebuffer {
+    width: u32,
+    height: u32,
+    tile_size: u32,
+    tiles_x: u32,
+    color: Vec<Vec3>,
+    depth: Vec<f32>,
+}
+
+/// One tile of a framebuffer, borrowed mutably: the unit of parallel work.
+#[derive(Debug)]
+pub struct Tile<'a> {
+    /// The tile's index in row-major tile order.
+    pub index: usize,
+    /// The pixels of the image this tile holds (smaller than the tile on the borders).
+    pub rect: PixelRect,
+    /// Side of the square tile storage.
+    pub size: u32,
+    /// Colour, `size × size`, row-major inside the tile.
+    pub color: &'a mut [Vec3],
+    /// Depth, `size × size`, row-major inside the tile.
+    pub depth: &'a mut [f32],
+}
+
+impl Tile<'_> {
+    /// The storage index of image pixel `(x, y)`, which must lie in [`Tile::rect`].
+    #[inline]
+    #[must_use]
+    pub fn offset(&self, x: u32, y: u32) -> usize {
+        debug_assert!(x >= self.rect.x0 && x < self.rect.x1 && y >= self.rect.y0 && y < self.rect.y1);
+        ((y - self.rect.y0) * self.size + (x - self.rect.x0)) as usize
+    }
+
+    /// Writes the clear values into every pixel of the tile.
+    pub fn clear(&mut self, clear: Clear) {
+        self.color.fill(clear.color);
+        self.depth.fill(clear.depth);
+    }
+}
+
+impl Framebuffer {
+    /// A framebuffer of `width × height` pixels in tiles of [`DEFAULT_TILE_SIZE`], cleared to
+    /// [`Clear::BLACK`].
+    ///
+    /// # Errors
+    /// [`Error::ImageSize`] unless both sides are in `1..=MAX_IMAGE_SIZE`.
+    pub fn new(width: u32, height: u32) -> Result<Self, Error> {
+        Self::with_tile_size(width, height, DEFAULT_TILE_SIZE)
+    }
+
+    /// A framebuffer with tiles of `tile_size × tile_size` pixels.
+    ///
+    /// The tile size changes how work is split, never the image.
+    ///
+    /// # Errors
+    /// [`Error::ImageSize`] for a side outside `1..=MAX_IMAGE_SIZE`, [`Error::TileSize`] for a
+    /// tile size that is not a power of two in `8..=1024`.
+    pub fn with_tile_size(width: u32, height: u32, tile_size: u32) -> Result<Self, Error> {
+        let valid = 1..=MAX_IMAGE_SIZE;
+        if !valid.contains(&width) || !valid.contains(&height) {
+            return Err(Error::ImageSize { width, height });
+        }
+        if !tile_size.is_power_of_two() || !(8..=1024).contains(&tile_size) {
+            return Err(Error::TileSize(tile_size));
+        }
+        let tiles_x = width.div_ceil(tile_size);
+        let tiles_y = height.div_ceil(tile_size);
+        let len = (tiles_x * tiles_y) as usize * (tile_size * tile_size) as usize;
+        Ok(Self {
+            width,
+            height,
+            tile_size,
+            tiles_x,
+            color: vec![Clear::BLACK.color; len],
+            depth: vec![Clear::BLACK.depth; len],
+        })
+    }
+
+    /// Width in pixels.
+    #[must_use]
+    pub fn width(&self) -> u32 {
+        self.width
+    }
+
+    /// Height in pixels.
+    #[must_use]
+    pub fn height(&self) -> u32 {
+        self.height
+    }
+
+    /// Side of a tile in pixels.
+    #[must_use]
+    pub fn tile_size(&self) -> u32 {
+        self.tile_size
+    }
+
+    /// Number of tile columns.
+    #[must_use]
+    pub fn tiles_x(&self) -> u32 {
+        self.tiles_x
+    }
+
+    /// Total number of tiles.
+    #[must_use]
+    pub fn tile_count(&self) -> usize {
+        self.color.len() / (self.tile_size * self.tile_size) as usize
+    }
+
+    /// The whole image as a rectangle.
+    #[must_use]
+    pub fn rect(&self) -> PixelRect {
+        PixelRect { x0: 0, y0: 0, x1: self.width, y1: self.height }
+    }
+
+    /// Writes the clear values into every pixel.
+    pub fn clear(&mut self, clear: Clear) {
+        self.tiles_mut().for_each(|mut tile| tile.clear(clear));
+    }
+
+    /// Every tile, as disjoint mutable borrows, in row-major tile order.
+    pub fn tiles_mut(&mut self) -> impl IndexedParallelIterator<Item = Tile<'_>> {
+        let (size, tiles_x) = (self.tile_size, self.tiles_x);
+        let image = self.rect();
+        let block = (size * size) as usize;
+        self.color
+            .par_chunks_mut(block)
+            .zip(self.depth.par_chunks_mut(block))
+            .enumerate()
+            .map(move |(index, (color, depth))| {
+                let (tx, ty) = (index as u32 % tiles_x, index as u32 / tiles_x);
+                let full = PixelRect { x0: tx * size, y0: ty * size, x1: (tx + 1) * size, y1: (ty + 1) * size };
+                let rect = full.intersect(image).expect("every tile overlaps the image");
+                Tile { index, rect, size, color, depth }
+            })
+    }
+
+    /// The colour of pixel `(x, y)`.
+    ///
+    /// # Panics
+    /// If the pixel is outside the image.
+    #[must_use]
+    pub fn color(&self, x: u32, y: u32) -> Vec3 {
+        self.color[self.offset(x, y)]
+    }
+
+    /// The depth of pixel `(x, y)`.
+    ///
+    /// # Panics
+    /// If the pixel is outside the image.
+    #[must_use]
+    pub fn depth(&self, x: u32, y: u32) -> f32 {
+        self.depth[self.offset(x, y)]
+    }
+
+    /// Colour and depth of pixel `(x, y)` for writing (the reference rasterizer's access).
+    pub(crate) fn pixel_mut(&mut self, x: u32, y: u32) -> (&mut Vec3, &mut f32) {
+        let i = self.offset(x, y);
+        (&mut self.color[i], &mut self.depth[i])
+    }
+
+    fn offset(&self, x: u32, y: u32) -> usize {
+        assert!(x < self.width && y < self.height, "pixel ({x}, {y}) outside {}×{}", self.width, self.height);
+        let s = self.tile_size;
+        let tile = (y / s * self.tiles_x + x / s) as usize;
+        tile * (s * s) as usize + ((y % s) * s + x % s) as usize
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn tiles_partition_the_image() {
+        let mut fb = Framebuffer::with_tile_size(100, 70, 32).unwrap();
+        let mut seen = vec![0u8; 100 * 70];
+        for tile in fb.tiles_mut().collect::<Vec<_>>() {
+            for y in tile.rect.y0..tile.rect.y1 {
+                for x in tile.rect.x0..tile.rect.x1 {
+                    seen[(y * 100 + x) as usize] += 1;
+                }
+            }
+        }
+        assert!(seen.iter().all(|&n| n == 1));
+    }
+
+    #[test]
+    fn tile_offsets_address_the_same_pixels_as_the_image() {
+        let mut fb = Framebuffer::with_tile_size(40, 20, 16).unwrap();
+        fb.tiles_mut().for_each(|tile| {
+            for y in tile.rect.y0..tile.rect.y1 {
+                for x in tile.rect.x0..tile.rect.x1 {
+                    let i = tile.offset(x, y);
+                    tile.color[i] = Vec3::new(x as f32, y as f32, 0.0);
+                }
+            }
+        });
+        assert_eq!(fb.color(37, 19), Vec3::new(37.0, 19.0, 0.0));
+        assert_eq!(fb.color(0, 0), Vec3::ZERO);
+    }
+
+    #[test]
+    fn sizes_outside_the_limits_are_refused() {
+        assert!(matches!(Framebuffer::new(0, 5), Err(Error::ImageSize { .. })));
+        assert!(matches!(Framebuffer::new(5, MAX_IMAGE_SIZE + 1), Err(Error::ImageSize { .. })));
+        assert!(matches!(Framebuffer::with_tile_size(5, 5, 48), Err(Error::TileSize(48))));
+    }
+}

@@ -1,0 +1,56 @@
+//! The reference rasterizer: the oracle every faster path must match bit for bit.
+//!
+//! Deliberately simple: for every pixel of a triangle's bounding box, evaluate the three edge
+//! functions from scratch and decide the fill rule by symbolic perturbation instead of by
+//! the edge classification the fast path uses. No tiles, no incremental stepping, one
+//! thread. It calls the same fragment stage as the fast path, so images from the two must
+//! be identical, byte for byte.
+
+use crate::fixed::pixel_centre;
+use crate::fragment::{self, PixelMut};
+use crate::framebuffer::Framebuffer;
+use crate::setup::{FixedPoint, TriangleSetup, orient2d};
+use crate::shader::Shader;
+use crate::state::DepthMode;
+
+/// `1/ε` of the perturbation. `K² · |E| ≥ 2^60` outweighs `K · |dx| + |dy| < 2^56` whenever
+/// `E ≠ 0`, and `K² · |E| < 2^111` fits `i128`.
+const INV_EPSILON: i128 = 1 << 30;
+
+/// The edge function of `a → b` at `p + (ε, −ε²)`, scaled by `1/ε²`: the sample point nudged
+/// right, then up as displayed. A centre exactly on an edge is covered iff the nudge moves it
+/// inside, which makes left and bottom edges own their centres, and no centre is claimed by
+/// two triangles that share an edge.
+fn nudged_orient2d(a: FixedPoint, b: FixedPoint, p: FixedPoint) -> i128 {
+    let (de_dx, de_dy) = (i128::from(a[1] - b[1]), i128::from(b[0] - a[0]));
+    INV_EPSILON * INV_EPSILON * i128::from(orient2d(a, b, p)) + INV_EPSILON * de_dx - de_dy
+}
+
+/// The edge values at the centre of pixel `(x, y)` if `tri` covers it.
+#[must_use]
+pub fn coverage<V>(tri: &TriangleSetup<V>, x: u32, y: u32) -> Option<[i64; 3]> {
+    let p = [pixel_centre(i64::from(x)), pixel_centre(i64::from(y))];
+    let edge = |i: usize| (tri.vertices[(i + 1) % 3], tri.vertices[(i + 2) % 3]);
+    let inside = (0..3).all(|i| {
+        let (a, b) = edge(i);
+        nudged_orient2d(a, b, p) > 0
+    });
+    inside.then(|| [0, 1, 2].map(|i| orient2d(edge(i).0, edge(i).1, p)))
+}
+
+/// Rasterizes `tri` into the whole framebuffer, pixel by pixel.
+pub fn rasterize<S: Shader>(
+    framebuffer: &mut Framebuffer,
+    tri: &TriangleSetup<S::Varyings>,
+    shader: &S,
+    depth: DepthMode,
+) {
+    for y in tri.bbox.y0..tri.bbox.y1 {
+        for x in tri.bbox.x0..tri.bbox.x1 {
+            if let Some(e) = coverage(tri, x, y) {
+                let (color, depth_value) = framebuffer.pixel_mut(x, y);
+                fragment::shade(shader, tri, e, (x, y), depth, PixelMut { color, depth: depth_value });
+            }
+        }
+    }
+}

@@ -1,0 +1,237 @@
+//! Rendering a [`Scene`]: choose the shader, build vertex buffers once, then draw frames.
+//!
+//! [`SceneRenderer::new`] does the per-scene work (normals, vertex buffers, matrices,
+//! the painter's sort); [`SceneRenderer::render`] draws one frame into a framebuffer it keeps,
+//! so frame after frame reuses every buffer.
+
+use glam::{DMat3, DMat4, Vec3};
+
+use crate::draw::{Draw, Order, Pass, Pipeline, Rasterizer, TriangleRef, VertexBuffer};
+use crate::framebuffer::Framebuffer;
+use crate::mesh::{FlatVertex, MeshError};
+use crate::resolve::{self, Encoding};
+use crate::scene::{Frequency, Lighting, Object, Scene, ShaderKind, Visibility};
+use crate::shader::Shader;
+use crate::shading::{BlinnPhong, DepthGrey, NormalColor, PerPixel, PerTriangle, PerVertex, Spaces, Surface, Unlit};
+use crate::state::{Clear, RasterState};
+use crate::{Error, painter};
+
+/// A scene prepared for drawing, with the framebuffer it draws into.
+pub struct SceneRenderer {
+    framebuffer: Framebuffer,
+    clear: Clear,
+    encoding: Encoding,
+    triangles: usize,
+    frame: Box<dyn Frame>,
+}
+
+impl std::fmt::Debug for SceneRenderer {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("SceneRenderer").field("framebuffer", &self.framebuffer).finish_non_exhaustive()
+    }
+}
+
+impl SceneRenderer {
+    /// Prepares `scene` for drawing with the tiled rasterizer.
+    ///
+    /// # Errors
+    /// [`Error`] for an image size or sample count the pipeline does not support, an unusable
+    /// camera, or an object whose mesh lacks what its normals mode needs.
+    pub fn new(scene: &Scene) -> Result<Self, Error> {
+        Self::with_options(scene, Rasterizer::Tiled, crate::framebuffer::DEFAULT_TILE_SIZE)
+    }
+
+    /// Prepares `scene` for drawing with a given rasterizer and tile size.
+    ///
+    /// # Errors
+    /// As [`SceneRenderer::new`], and [`Error::TileSize`].
+    pub fn with_options(scene: &Scene, rasterizer: Rasterizer, tile_size: u32) -> Result<Self, Error> {
+        let image = scene.image;
+        if image.samples != 1 {
+            return Err(Error::Samples(image.samples));
+        }
+        scene.camera.validate()?;
+        Ok(Self {
+            framebuffer: Framebuffer::with_tile_size(image.width, image.height, tile_size)?,
+            clear: Clear { color: image.background, depth: 1.0 },
+            encoding: scene.render.output,
+            triangles: scene.triangle_count(),
+            frame: prepare(&Context::new(scene), rasterizer)?,
+        })
+    }
+
+    /// Draws one frame: clear, then the whole pipeline for every object.
+    pub fn render(&mut self) -> &Framebuffer {
+        self.frame.draw(&mut self.framebuffer, self.clear);
+        &self.framebuffer
+    }
+
+    /// The framebuffer as drawn by the last [`SceneRenderer::render`].
+    #[must_use]
+    pub fn framebuffer(&self) -> &Framebuffer {
+        &self.framebuffer
+    }
+
+    /// The last frame as row-major RGB8, row 0 at the top.
+    pub fn to_rgb8(&self, out: &mut Vec<u8>) {
+        resolve::to_rgb8(&self.framebuffer, self.encoding, out);
+    }
+
+    /// The background as it appears in the RGB8 output.
+    #[must_use]
+    pub fn background_rgb8(&self) -> [u8; 3] {
+        resolve::encode(self.clear.color, self.encoding)
+    }
+
+    /// Triangles in the scene.
+    #[must_use]
+    pub fn triangle_count(&self) -> usize {
+        self.triangles
+    }
+}
+
+/// A prepared scene, with its shader type erased: one dynamic call per frame.
+trait Frame: Send {
+    fn draw(&mut self, target: &mut Framebuffer, clear: Clear);
+}
+
+/// The objects of a scene, each with its shader and vertex buffer, and the pass state.
+struct Prepared<S: Shader> {
+    objects: Vec<(S, VertexBuffer<S::Vertex>)>,
+    painter_order: Option<Vec<TriangleRef>>,
+    state: RasterState,
+    pipeline: Pipeline<S::Varyings>,
+}
+
+impl<S: Shader + Send> Frame for Prepared<S>
+where
+    S::Vertex: Send,
+{
+    fn draw(&mut self, target: &mut Framebuffer, clear: Clear) {
+        let draws: Vec<Draw<'_, S>> = self.objects.iter().map(|(s, buffer)| Draw::new(s, buffer)).collect();
+        let order = self.painter_order.as_deref().map_or(Order::Submission, Order::Explicit);
+        let pass = Pass { draws: &draws, order, state: self.state, clear: Some(clear) };
+        self.pipeline.run(target, &pass).expect("the painter's order is built from these draws");
+    }
+}
+
+/// The per-scene matrices and settings the shaders are made from.
+struct Context<'a> {
+    scene: &'a Scene,
+    view: DMat4,
+    projection: DMat4,
+}
+
+/// Which space a surface's positions and normals are in.
+#[derive(Clone, Copy)]
+enum Space {
+    World,
+    View,
+}
+
+impl<'a> Context<'a> {
+    fn new(scene: &'a Scene) -> Self {
+        let aspect = f64::from(scene.image.width) / f64::from(scene.image.height);
+        Self { scene, view: scene.camera.view(), projection: scene.camera.projection(aspect) }
+    }
+
+    /// Matrices built in `f64` and rounded to `f32` once, like the reference renderer.
+    fn spaces(&self, object: &Object, space: Space) -> Spaces {
+        let model = object.transform.matrix();
+        let model_view = self.view * model;
+        let shading = match space {
+            Space::World => model,
+            Space::View => model_view,
+        };
+        Spaces {
+            clip: (self.projection * model_view).as_mat4(),
+            shading: shading.as_mat4(),
+            normal: DMat3::from_mat4(shading).inverse().transpose().as_mat3(),
+        }
+    }
+
+    fn blinn_phong(&self, object: &Object) -> BlinnPhong {
+        let render = &self.scene.render;
+        BlinnPhong {
+            material: object.material,
+            lights: self.scene.lights.clone(),
+            viewer: self.scene.camera.eye.as_vec3(),
+            ambient: render.ambient,
+            ambient_per_light: render.ambient_per_light,
+        }
+    }
+}
+
+/// Picks the shader for the scene's surface and frequency.
+fn prepare(ctx: &Context<'_>, rasterizer: Rasterizer) -> Result<Box<dyn Frame>, Error> {
+    let render = &ctx.scene.render;
+    let camera = &ctx.scene.camera;
+    let lighting = match render.lighting {
+        Lighting::World => Space::World,
+        Lighting::Games101 => Space::View,
+    };
+    let (frequency, r) = (render.frequency, rasterizer);
+    match render.shader {
+        ShaderKind::BlinnPhong => at_frequency(ctx, frequency, lighting, r, |o| ctx.blinn_phong(o)),
+        ShaderKind::Normal => at_frequency(ctx, frequency, Space::View, r, |_| NormalColor),
+        ShaderKind::Depth => {
+            let grey = DepthGrey { near: camera.near as f32, far: camera.far as f32 };
+            at_frequency(ctx, frequency, Space::View, r, move |_| grey)
+        }
+        // A constant is the same at every frequency; interpolating it could only add rounding.
+        ShaderKind::Unlit => {
+            let frequency = if frequency == Frequency::Flat { Frequency::Flat } else { Frequency::Phong };
+            at_frequency(ctx, frequency, Space::View, r, |o| Unlit { color: o.material.kd })
+        }
+    }
+}
+
+fn at_frequency<F: Surface + Send + 'static>(
+    ctx: &Context<'_>,
+    frequency: Frequency,
+    space: Space,
+    rasterizer: Rasterizer,
+    surface: impl Fn(&Object) -> F,
+) -> Result<Box<dyn Frame>, Error> {
+    let smooth = |o: &Object| o.mesh.vertex_buffer(o.normals);
+    let flat = |o: &Object| Ok::<VertexBuffer<FlatVertex>, MeshError>(o.mesh.flat_vertex_buffer());
+    match frequency {
+        Frequency::Phong => build(ctx, rasterizer, smooth, |o| PerPixel { spaces: ctx.spaces(o, space), surface: surface(o) }),
+        Frequency::Gouraud => build(ctx, rasterizer, smooth, |o| PerVertex { spaces: ctx.spaces(o, space), surface: surface(o) }),
+        Frequency::Flat => build(ctx, rasterizer, flat, |o| PerTriangle { spaces: ctx.spaces(o, space), surface: surface(o) }),
+    }
+}
+
+fn build<S>(
+    ctx: &Context<'_>,
+    rasterizer: Rasterizer,
+    buffer: impl Fn(&Object) -> Result<VertexBuffer<S::Vertex>, MeshError>,
+    shader: impl Fn(&Object) -> S,
+) -> Result<Box<dyn Frame>, Error>
+where
+    S: Shader + Send + 'static,
+    S::Vertex: Send,
+{
+    let scene = ctx.scene;
+    let objects = scene
+        .objects
+        .iter()
+        .enumerate()
+        .map(|(i, o)| Ok((shader(o), buffer(o).map_err(|source| Error::Mesh { object: i, source })?)))
+        .collect::<Result<Vec<_>, Error>>()?;
+    let (state, painter_order) = match scene.render.visibility {
+        Visibility::ZBuffer => (RasterState::Z_BUFFER, None),
+        Visibility::Painter => {
+            let meshes: Vec<_> = scene.objects.iter().map(|o| (ctx.view * o.transform.matrix(), &*o.mesh)).collect();
+            (RasterState::PAINTER, Some(painter::back_to_front(&meshes)))
+        }
+    };
+    let state = state.with_cull(scene.render.cull);
+    Ok(Box::new(Prepared { objects, painter_order, state, pipeline: Pipeline::new(rasterizer) }))
+}
+
+/// Linear RGB of a colour given as 8-bit sRGB-free components, e.g. `(148, 121, 92)`.
+#[must_use]
+pub fn rgb8_to_linear(rgb: [u8; 3]) -> Vec3 {
+    Vec3::new(f32::from(rgb[0]), f32::from(rgb[1]), f32::from(rgb[2])) / 255.0
+}

@@ -1,0 +1,240 @@
+//! Stage 2b, triangle setup: perspective divide, viewport transform, snapping to fixed
+//! point, face culling, and the edge functions and interpolation data the rasterizer uses.
+//!
+//! In: three clip-space vertices (after clipping). Out: a [`TriangleSetup`], or `None` for a
+//! triangle that is culled, has zero area after snapping, or covers no pixel centre.
+//!
+//! Raster space is window space with y pointing down: `x = (x_ndc + 1) · width/2`,
+//! `y = (1 − y_ndc) · height/2`, so row 0 is the top of the image and a triangle that is
+//! counter-clockwise in window space (front-facing) has a negative signed area here.
+
+use glam::{Vec3, Vec4};
+
+use crate::fixed::{self, first_pixel_at_or_after, last_pixel_at_or_before};
+use crate::framebuffer::PixelRect;
+use crate::shader::{ClipVertex, Varyings};
+use crate::state::CullMode;
+
+/// A point in raster space, snapped to sub-pixel fixed point.
+pub type FixedPoint = [i64; 2];
+
+/// The signed doubled area of `a, b, c` in raster space (positive: clockwise as displayed).
+#[inline]
+#[must_use]
+pub fn orient2d(a: FixedPoint, b: FixedPoint, c: FixedPoint) -> i64 {
+    (b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0])
+}
+
+/// One edge function `E(X, Y) = dx · X + dy · Y + c` in sub-pixel units, positive inside.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Edge {
+    /// Change of `E` per sub-pixel step in x.
+    pub dx: i64,
+    /// Change of `E` per sub-pixel step in y.
+    pub dy: i64,
+    /// `E` at the origin.
+    pub c: i64,
+    /// The smallest value of `E` that counts as covered: 0 for an edge that owns the pixel
+    /// centres exactly on it (a left or bottom edge), 1 otherwise.
+    pub min: i64,
+}
+
+impl Edge {
+    /// The edge from `a` to `b` of a triangle with positive area.
+    ///
+    /// Fill rule (llvmpipe's, measured): a centre exactly on the edge is covered when the
+    /// edge is a *left* edge (the inside lies towards +x) or a *bottom* edge as displayed
+    /// (horizontal, the inside above it, towards −y in raster space).
+    #[must_use]
+    pub fn new(a: FixedPoint, b: FixedPoint) -> Self {
+        let (dx, dy) = (a[1] - b[1], b[0] - a[0]);
+        let owns_centres_on_it = dx > 0 || (dx == 0 && dy < 0);
+        Self { dx, dy, c: -(dx * a[0] + dy * a[1]), min: if owns_centres_on_it { 0 } else { 1 } }
+    }
+
+    /// `E` at sub-pixel point `(x, y)`.
+    #[inline]
+    #[must_use]
+    pub fn at(&self, x: i64, y: i64) -> i64 {
+        self.dx * x + self.dy * y + self.c
+    }
+
+    /// Whether an edge-function value counts as inside under the fill rule.
+    #[inline]
+    #[must_use]
+    pub fn covers(&self, value: i64) -> bool {
+        value >= self.min
+    }
+}
+
+/// Everything the rasterizer and fragment stage need to know about one triangle.
+///
+/// Edge `i` is the edge opposite vertex `i`, so `E_i / area` is vertex `i`'s screen-space
+/// barycentric coordinate.
+#[derive(Clone, Copy, Debug)]
+pub struct TriangleSetup<V> {
+    /// The snapped vertices, in positive (clockwise-as-displayed) order.
+    pub vertices: [FixedPoint; 3],
+    /// The three edge functions.
+    pub edges: [Edge; 3],
+    /// The pixels whose centres can be covered, clamped to the viewport; never empty.
+    pub bbox: PixelRect,
+    /// `1 / (2 · area)` in sub-pixel² units, to turn edge values into barycentrics.
+    pub inv_area: f32,
+    /// Window depth of each vertex, in [0, 1].
+    pub depth: [f32; 3],
+    /// `1 / w_clip` of each vertex, for perspective-correct weights.
+    pub inv_w: [f32; 3],
+    /// The vertices' varyings.
+    pub varyings: [V; 3],
+    /// Counter-clockwise in window space.
+    pub front_facing: bool,
+    /// Index of the draw the triangle belongs to.
+    pub draw: u32,
+}
+
+impl<V: Varyings> TriangleSetup<V> {
+    /// Screen-space barycentric coordinates from the three edge-function values.
+    #[inline]
+    #[must_use]
+    pub fn barycentrics(&self, e: [i64; 3]) -> [f32; 3] {
+        e.map(|v| v as f32 * self.inv_area)
+    }
+
+    /// Window depth, interpolated linearly in screen space (it is affine there).
+    #[inline]
+    #[must_use]
+    pub fn depth_at(&self, b: [f32; 3]) -> f32 {
+        self.depth[0] * b[0] + self.depth[1] * b[1] + self.depth[2] * b[2]
+    }
+
+    /// Perspective-correct weights: screen-space barycentrics divided by `w`, renormalised.
+    #[inline]
+    #[must_use]
+    pub fn perspective_weights(&self, b: [f32; 3]) -> [f32; 3] {
+        let q = [b[0] * self.inv_w[0], b[1] * self.inv_w[1], b[2] * self.inv_w[2]];
+        let inv_sum = 1.0 / (q[0] + q[1] + q[2]);
+        q.map(|q| q * inv_sum)
+    }
+}
+
+/// A vertex after the perspective divide and viewport transform.
+#[derive(Clone, Copy, Debug)]
+struct WindowVertex {
+    /// Raster-space x, y in pixels and window depth.
+    position: Vec3,
+    inv_w: f32,
+}
+
+fn to_window(clip: Vec4, viewport: PixelRect) -> WindowVertex {
+    let inv_w = 1.0 / clip.w;
+    let ndc = clip.truncate() * inv_w;
+    let (half_w, half_h) = (viewport.x1 as f32 * 0.5, viewport.y1 as f32 * 0.5);
+    WindowVertex {
+        position: Vec3::new((ndc.x + 1.0) * half_w, (1.0 - ndc.y) * half_h, ndc.z * 0.5 + 0.5),
+        inv_w,
+    }
+}
+
+/// The pixels whose centres lie inside the snapped bounding box, clamped to the viewport.
+fn pixel_bounds(p: &[FixedPoint; 3], viewport: PixelRect) -> Option<PixelRect> {
+    let axis = |i: usize, hi: u32| {
+        let lo = first_pixel_at_or_after(p[0][i].min(p[1][i]).min(p[2][i])).max(0);
+        let last = last_pixel_at_or_before(p[0][i].max(p[1][i]).max(p[2][i])).min(i64::from(hi) - 1);
+        (lo <= last).then_some((lo as u32, last as u32 + 1))
+    };
+    let ((x0, x1), (y0, y1)) = (axis(0, viewport.x1)?, axis(1, viewport.y1)?);
+    Some(PixelRect { x0, y0, x1, y1 })
+}
+
+/// Sets up one clipped triangle for rasterization into a viewport with origin 0.
+#[must_use]
+pub fn setup_triangle<V: Varyings>(
+    tri: [ClipVertex<V>; 3],
+    viewport: PixelRect,
+    cull: CullMode,
+    draw: u32,
+) -> Option<TriangleSetup<V>> {
+    debug_assert_eq!((viewport.x0, viewport.y0), (0, 0));
+    let window = tri.map(|v| to_window(v.position, viewport));
+    if !window.iter().all(|v| v.position.is_finite() && v.inv_w > 0.0) {
+        return None;
+    }
+    let snapped = window.map(|v| [fixed::snap(v.position.x), fixed::snap(v.position.y)]);
+    let area = orient2d(snapped[0], snapped[1], snapped[2]);
+    let front_facing = area < 0;
+    if area == 0 || !cull.keeps(front_facing) {
+        return None;
+    }
+    // Rasterize in positive order; swapping two vertices keeps each one's attributes.
+    let order = if front_facing { [0, 2, 1] } else { [0, 1, 2] };
+    let vertices = order.map(|i| snapped[i]);
+    Some(TriangleSetup {
+        vertices,
+        edges: [0, 1, 2].map(|i| Edge::new(vertices[(i + 1) % 3], vertices[(i + 2) % 3])),
+        bbox: pixel_bounds(&vertices, viewport)?,
+        inv_area: 1.0 / area.unsigned_abs() as f32,
+        depth: order.map(|i| window[i].position.z),
+        inv_w: order.map(|i| window[i].inv_w),
+        varyings: order.map(|i| tri[i].varyings),
+        front_facing,
+        draw,
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::fixed::pixel_centre;
+
+    fn clip(x: f32, y: f32) -> ClipVertex<()> {
+        ClipVertex { position: Vec4::new(x, y, 0.0, 1.0), varyings: () }
+    }
+
+    const VIEWPORT: PixelRect = PixelRect { x0: 0, y0: 0, x1: 8, y1: 8 };
+
+    #[test]
+    fn counter_clockwise_in_window_space_is_front_facing() {
+        let ccw = [clip(-1.0, -1.0), clip(1.0, -1.0), clip(-1.0, 1.0)];
+        assert!(setup_triangle(ccw, VIEWPORT, CullMode::None, 0).unwrap().front_facing);
+        assert!(setup_triangle(ccw, VIEWPORT, CullMode::Front, 0).is_none());
+        assert!(setup_triangle(ccw, VIEWPORT, CullMode::Back, 0).is_some());
+        let cw = [clip(-1.0, -1.0), clip(-1.0, 1.0), clip(1.0, -1.0)];
+        assert!(!setup_triangle(cw, VIEWPORT, CullMode::None, 0).unwrap().front_facing);
+        assert!(setup_triangle(cw, VIEWPORT, CullMode::Back, 0).is_none());
+    }
+
+    #[test]
+    fn edge_functions_are_positive_inside_and_match_orient2d() {
+        let tri = [clip(-0.9, -0.8), clip(0.7, -0.2), clip(-0.1, 0.9)];
+        let s = setup_triangle(tri, VIEWPORT, CullMode::None, 0).unwrap();
+        for (i, e) in s.edges.iter().enumerate() {
+            let (a, b) = (s.vertices[(i + 1) % 3], s.vertices[(i + 2) % 3]);
+            assert!(e.at(s.vertices[i][0], s.vertices[i][1]) > 0);
+            for p in [[0, 0], [1000, -77], [pixel_centre(3), pixel_centre(5)]] {
+                assert_eq!(e.at(p[0], p[1]), orient2d(a, b, p));
+            }
+        }
+    }
+
+    #[test]
+    fn barycentrics_reproduce_the_vertices() {
+        let tri = [clip(-0.9, -0.8), clip(0.7, -0.2), clip(-0.1, 0.9)];
+        let s = setup_triangle(tri, VIEWPORT, CullMode::None, 0).unwrap();
+        for (i, v) in s.vertices.iter().enumerate() {
+            let b = s.barycentrics(s.edges.map(|e| e.at(v[0], v[1])));
+            for (j, bj) in b.iter().enumerate() {
+                assert!((bj - f32::from(u8::from(i == j))).abs() < 1e-6, "{b:?}");
+            }
+        }
+    }
+
+    #[test]
+    fn degenerate_and_empty_triangles_are_dropped() {
+        let line = [clip(-1.0, -1.0), clip(0.0, 0.0), clip(1.0, 1.0)];
+        assert!(setup_triangle(line, VIEWPORT, CullMode::None, 0).is_none());
+        // A sliver between two rows of pixel centres covers nothing.
+        let sliver = [clip(-0.9, 0.01), clip(0.9, 0.01), clip(0.0, 0.1)];
+        assert!(setup_triangle(sliver, VIEWPORT, CullMode::None, 0).is_none());
+    }
+}

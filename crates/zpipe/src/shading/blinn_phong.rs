@@ -1,0 +1,132 @@
+//! Blinn-Phong reflection: ambient + Lambertian diffuse + half-vector specular, with the
+//! `I / r²` falloff of a point light (GAMES101 lecture 7).
+
+use glam::Vec3;
+
+use super::Surface;
+
+/// A point light: radiant intensity `I`, falling off as `I / r²`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PointLight {
+    /// Position in the shading space.
+    pub position: Vec3,
+    /// Intensity per RGB channel.
+    pub intensity: Vec3,
+}
+
+impl PointLight {
+    /// The two lights of GAMES101 assignment 3.
+    pub const GAMES101: [Self; 2] = [
+        Self { position: Vec3::new(20.0, 20.0, 20.0), intensity: Vec3::splat(500.0) },
+        Self { position: Vec3::new(-20.0, 20.0, 0.0), intensity: Vec3::splat(500.0) },
+    ];
+}
+
+/// Reflection coefficients.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Material {
+    /// Ambient reflectance `ka`.
+    pub ka: Vec3,
+    /// Diffuse reflectance `kd`.
+    pub kd: Vec3,
+    /// Specular reflectance `ks`.
+    pub ks: Vec3,
+    /// Specular exponent `p`.
+    pub shininess: f32,
+}
+
+impl Default for Material {
+    /// GAMES101 assignment 3: the cow's brown (148, 121, 92) / 255 and a sharp highlight.
+    fn default() -> Self {
+        Self {
+            ka: Vec3::splat(0.005),
+            kd: Vec3::new(148.0, 121.0, 92.0) / 255.0,
+            ks: Vec3::splat(0.7937),
+            shininess: 150.0,
+        }
+    }
+}
+
+/// The Blinn-Phong surface, with every position in one shading space.
+#[derive(Clone, Debug, PartialEq)]
+pub struct BlinnPhong {
+    /// The surface's coefficients.
+    pub material: Material,
+    /// The lights.
+    pub lights: Vec<PointLight>,
+    /// Where the viewer is.
+    pub viewer: Vec3,
+    /// Ambient intensity `Ia`.
+    pub ambient: Vec3,
+    /// Add `ka · Ia` once per light (as GAMES101 solutions do) instead of once in total.
+    pub ambient_per_light: bool,
+}
+
+impl Surface for BlinnPhong {
+    fn shade(&self, p: Vec3, n: Vec3) -> Vec3 {
+        let m = &self.material;
+        let ambient = m.ka * self.ambient;
+        let mut color = if self.ambient_per_light { Vec3::ZERO } else { ambient };
+        let v = (self.viewer - p).normalize();
+        for light in &self.lights {
+            let r = light.position - p;
+            let l = r.normalize();
+            let h = (v + l).normalize();
+            let received = light.intensity / r.dot(r);
+            if self.ambient_per_light {
+                color += ambient;
+            }
+            color += m.kd * received * n.dot(l).max(0.0);
+            color += m.ks * received * n.dot(h).max(0.0).powf(m.shininess);
+        }
+        color
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn lambert_only(lights: Vec<PointLight>, ambient_per_light: bool) -> BlinnPhong {
+        BlinnPhong {
+            material: Material { ka: Vec3::splat(0.1), kd: Vec3::splat(0.5), ks: Vec3::ZERO, shininess: 1.0 },
+            lights,
+            viewer: Vec3::new(0.0, 0.0, 10.0),
+            ambient: Vec3::ONE,
+            ambient_per_light,
+        }
+    }
+
+    #[test]
+    fn diffuse_falls_off_with_the_square_of_the_distance_and_the_cosine() {
+        let light = PointLight { position: Vec3::new(0.0, 0.0, 4.0), intensity: Vec3::splat(16.0) };
+        let s = lambert_only(vec![light], false);
+        // Head-on at distance 4: 0.1 + 0.5 · 16/16 · 1.
+        assert!((s.shade(Vec3::ZERO, Vec3::Z) - Vec3::splat(0.6)).length() < 1e-6);
+        // Tilted by 60°: the cosine halves the diffuse term.
+        let n = Vec3::new(3f32.sqrt() / 2.0, 0.0, 0.5);
+        assert!((s.shade(Vec3::ZERO, n) - Vec3::splat(0.35)).length() < 1e-6);
+        // Facing away: ambient only.
+        assert_eq!(s.shade(Vec3::ZERO, -Vec3::Z), Vec3::splat(0.1));
+    }
+
+    #[test]
+    fn ambient_per_light_counts_once_per_light() {
+        let dark = PointLight { position: Vec3::Z, intensity: Vec3::ZERO };
+        assert_eq!(lambert_only(vec![dark, dark], true).shade(Vec3::ZERO, Vec3::Z), Vec3::splat(0.2));
+        assert_eq!(lambert_only(vec![], true).shade(Vec3::ZERO, Vec3::Z), Vec3::ZERO);
+        assert_eq!(lambert_only(vec![], false).shade(Vec3::ZERO, Vec3::Z), Vec3::splat(0.1));
+    }
+
+    #[test]
+    fn the_highlight_peaks_where_the_half_vector_meets_the_normal() {
+        let light = PointLight { position: Vec3::new(0.0, 0.0, 10.0), intensity: Vec3::splat(100.0) };
+        let s = BlinnPhong {
+            material: Material { ka: Vec3::ZERO, kd: Vec3::ZERO, ks: Vec3::ONE, shininess: 100.0 },
+            ..lambert_only(vec![light], false)
+        };
+        assert!((s.shade(Vec3::ZERO, Vec3::Z) - Vec3::ONE).length() < 1e-6);
+        let off = Vec3::new(0.3, 0.0, 1.0).normalize();
+        assert!(s.shade(Vec3::ZERO, off).x < 0.02);
+    }
+}

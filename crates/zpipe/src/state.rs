@@ -1,0 +1,80 @@
+//! Fixed-function state: plain `Copy` data with named presets.
+
+/// Which triangles face-culling removes. Front faces are counter-clockwise in window space
+/// (y up), the OpenGL default; in an image with row 0 at the top they appear clockwise.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum CullMode {
+    /// Draw every triangle.
+    #[default]
+    None,
+    /// Remove triangles seen from behind.
+    Back,
+    /// Remove triangles seen from the front.
+    Front,
+}
+
+impl CullMode {
+    /// Whether a triangle with the given facing survives culling.
+    #[inline]
+    #[must_use]
+    pub fn keeps(self, front_facing: bool) -> bool {
+        match self {
+            CullMode::None => true,
+            CullMode::Back => front_facing,
+            CullMode::Front => !front_facing,
+        }
+    }
+}
+
+/// How a fragment's depth meets the depth buffer.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct DepthMode {
+    /// Keep a fragment only when its depth is less than the stored one (`LESS`); `false`
+    /// keeps every fragment.
+    pub test_less: bool,
+    /// Store the depth of every fragment that is kept.
+    pub write: bool,
+}
+
+impl DepthMode {
+    /// The z-buffer: test `LESS`, write depth. On equal depth the earlier fragment stays.
+    pub const LESS_WRITE: Self = Self { test_less: true, write: true };
+    /// No depth test and no depth writes: later fragments overwrite earlier ones.
+    pub const OFF: Self = Self { test_less: false, write: false };
+}
+
+/// Everything fixed-function about a pass.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct RasterState {
+    /// Face culling.
+    pub cull: CullMode,
+    /// Depth test and write.
+    pub depth: DepthMode,
+}
+
+impl RasterState {
+    /// Visibility by z-buffer, nothing culled.
+    pub const Z_BUFFER: Self = Self { cull: CullMode::None, depth: DepthMode::LESS_WRITE };
+    /// Visibility by drawing order (the painter's algorithm), nothing culled.
+    pub const PAINTER: Self = Self { cull: CullMode::None, depth: DepthMode::OFF };
+
+    /// The same state with another cull mode.
+    #[must_use]
+    pub const fn with_cull(self, cull: CullMode) -> Self {
+        Self { cull, ..self }
+    }
+}
+
+/// The values a pass writes into the framebuffer before its first triangle.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Clear {
+    /// Linear RGB colour.
+    pub color: glam::Vec3,
+    /// Window depth, normally the far value 1.0.
+    pub depth: f32,
+}
+
+impl Clear {
+    /// Black, depth at the far plane.
+    pub const BLACK: Self = Self { color: glam::Vec3::ZERO, depth: 1.0 };
+}
