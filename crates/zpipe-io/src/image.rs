@@ -22,7 +22,7 @@ pub fn write_png(path: &Path, width: u32, height: u32, rgb: &[u8]) -> Result<(),
         _ => Path::new("."),
     };
     let io = |e| Error::io(path, e);
-    let mut tmp = tempfile::Builder::new().prefix(".zpipe-").suffix(".png.tmp").tempfile_in(dir).map_err(io)?;
+    let mut tmp = temp_builder().tempfile_in(dir).map_err(io)?;
     {
         let mut encoder = png::Encoder::new(std::io::BufWriter::new(tmp.as_file_mut()), width, height);
         encoder.set_color(png::ColorType::Rgb);
@@ -36,6 +36,16 @@ pub fn write_png(path: &Path, width: u32, height: u32, rgb: &[u8]) -> Result<(),
     tmp.as_file().sync_all().map_err(io)?;
     tmp.persist(path).map_err(|e| io(e.error))?;
     Ok(())
+}
+
+/// Temporary files for output, created with the permissions `File::create` would give the
+/// final file (`0o666` less the umask) rather than tempfile's private `0o600`.
+fn temp_builder() -> tempfile::Builder<'static, 'static> {
+    let mut builder = tempfile::Builder::new();
+    builder.prefix(".zpipe-").suffix(".png.tmp");
+    #[cfg(unix)]
+    builder.permissions(std::os::unix::fs::PermissionsExt::from_mode(0o666));
+    builder
 }
 
 /// Reads an 8-bit RGB or RGBA PNG as `(width, height, RGB8 bytes)` (for tests and tools).

@@ -33,7 +33,8 @@ pub fn load(path: &Path) -> Result<Mesh, Error> {
 /// As [`load`], without the I/O.
 pub fn parse(bytes: &[u8], file: &Path) -> Result<Mesh, Error> {
     let survey = survey_faces(bytes).map_err(|(line, message)| Error::Syntax { file: file.into(), line, message })?;
-    let options = tobj::LoadOptions { triangulate: true, ignore_points: true, ignore_lines: true, ..Default::default() };
+    let options =
+        tobj::LoadOptions { triangulate: true, ignore_points: true, ignore_lines: true, ..Default::default() };
     let mut reader = LineCounter::new(bytes);
     let (models, _materials) = tobj::load_obj_buf(&mut reader, &options, |_| Err(tobj::LoadError::OpenFileFailed))
         .map_err(|e| Error::Syntax { file: file.into(), line: reader.line(), message: describe(e) })?;
@@ -151,8 +152,12 @@ fn mesh_error(bytes: &[u8], file: &Path, e: MeshError) -> Error {
         _ => None,
     };
     match (line, e) {
-        (Some(line), _) => Error::Syntax { file: file.into(), line, message: "vertex coordinate is not a finite number".into() },
-        (None, MeshError::NoTriangles) => Error::Mesh { file: file.into(), message: "no triangles (no face has 3 or more vertices)".into() },
+        (Some(line), _) => {
+            Error::Syntax { file: file.into(), line, message: "vertex coordinate is not a finite number".into() }
+        }
+        (None, MeshError::NoTriangles) => {
+            Error::Mesh { file: file.into(), message: "no triangles (no face has 3 or more vertices)".into() }
+        }
         (None, e) => Error::Mesh { file: file.into(), message: e.to_string() },
     }
 }
@@ -263,7 +268,10 @@ mod tests {
             "m.obj:2: vertex index -2 is out of range (1 defined so far; OBJ indices start at 1)"
         );
         assert_eq!(error_of("v 0 0 0\nv 1 0 0\nf 1 2\n"), "m.obj:3: a face needs at least 3 vertices, this one has 2");
-        assert_eq!(error_of("v 0 0 0\nv nan 0 0\nv 0 1 0\nf 1 2 3\n"), "m.obj:2: vertex coordinate is not a finite number");
+        assert_eq!(
+            error_of("v 0 0 0\nv nan 0 0\nv 0 1 0\nf 1 2 3\n"),
+            "m.obj:2: vertex coordinate is not a finite number"
+        );
         assert_eq!(error_of("# nothing\nv 0 0 0\n"), "m.obj: no triangles (no face has 3 or more vertices)");
         assert_eq!(error_of("v 0 0 0\nf 1/x 1 1\n"), "m.obj:2: bad texture coordinate index \"x\" in a face");
     }

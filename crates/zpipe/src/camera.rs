@@ -75,10 +75,10 @@ impl Camera {
             return Err(CameraError::Far { near: self.near, far: self.far });
         }
         let forward = self.target - self.eye;
-        if !finite || !(forward.length() > 0.0) {
+        if !finite || forward.length() == 0.0 {
             return Err(CameraError::EyeIsTarget);
         }
-        if !(self.up.length() > 0.0) || forward.normalize().cross(self.up.normalize()).length() < 1e-9 {
+        if self.up.length() == 0.0 || forward.normalize().cross(self.up.normalize()).length() < 1e-9 {
             return Err(CameraError::UpParallel);
         }
         Ok(())

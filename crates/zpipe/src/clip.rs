@@ -51,7 +51,7 @@ impl ClipVolume {
     #[inline]
     #[must_use]
     pub fn outcode(&self, p: Vec4) -> u8 {
-        self.distances(p).iter().enumerate().fold(0, |code, (i, &d)| code | (u8::from(!(d >= 0.0)) << i))
+        self.distances(p).iter().enumerate().fold(0, |code, (i, &d)| code | (u8::from(d.is_nan() || d < 0.0) << i))
     }
 }
 

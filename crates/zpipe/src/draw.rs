@@ -40,7 +40,8 @@ impl<T> VertexBuffer<T> {
     /// [`Error::VertexIndex`] if a triangle refers past the end of `vertices`.
     pub fn new(vertices: Vec<T>, triangles: Vec<[u32; 3]>) -> Result<Self, Error> {
         let len = vertices.len();
-        let bad = triangles.iter().enumerate().find_map(|(t, tri)| tri.iter().find(|&&i| i as usize >= len).map(|&i| (t, i)));
+        let bad =
+            triangles.iter().enumerate().find_map(|(t, tri)| tri.iter().find(|&&i| i as usize >= len).map(|&i| (t, i)));
         match bad {
             Some((triangle, index)) => Err(Error::VertexIndex { triangle, index, len }),
             None => Ok(Self { vertices, triangles }),
@@ -219,11 +220,13 @@ impl<V: Varyings> Pipeline<V> {
             chunks[used].span = span;
             used += 1;
         };
-        let split = |len: usize| (0..len).step_by(TRIANGLES_PER_CHUNK).map(move |s| (s, (s + TRIANGLES_PER_CHUNK).min(len)));
+        let split =
+            |len: usize| (0..len).step_by(TRIANGLES_PER_CHUNK).map(move |s| (s, (s + TRIANGLES_PER_CHUNK).min(len)));
         match pass.order {
             Order::Submission => {
                 for (draw, d) in pass.draws.iter().enumerate() {
-                    split(d.triangles.len()).for_each(|(start, end)| push(Span::Draw { draw: draw as u32, start, end }));
+                    split(d.triangles.len())
+                        .for_each(|(start, end)| push(Span::Draw { draw: draw as u32, start, end }));
                 }
             }
             Order::Explicit(refs) => split(refs.len()).for_each(|(start, end)| push(Span::Refs { start, end })),

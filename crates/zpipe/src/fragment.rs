@@ -34,7 +34,8 @@ pub fn shade<S: Shader>(
     let depth = tri.depth_at(b);
     // Early depth test: shaders cannot write depth, so testing before shading gives the same
     // image as testing after, and hidden fragments are never shaded.
-    if depth_mode.test_less && !(depth < *pixel.depth) {
+    let passes = depth < *pixel.depth; // false for NaN: such a fragment never passes
+    if depth_mode.test_less && !passes {
         return;
     }
     let varyings = S::Varyings::interpolate(&tri.varyings, tri.perspective_weights(b));

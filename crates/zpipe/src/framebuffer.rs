@@ -169,16 +169,14 @@ impl Framebuffer {
         let (size, tiles_x) = (self.tile_size, self.tiles_x);
         let image = self.rect();
         let block = (size * size) as usize;
-        self.color
-            .par_chunks_mut(block)
-            .zip(self.depth.par_chunks_mut(block))
-            .enumerate()
-            .map(move |(index, (color, depth))| {
+        self.color.par_chunks_mut(block).zip(self.depth.par_chunks_mut(block)).enumerate().map(
+            move |(index, (color, depth))| {
                 let (tx, ty) = (index as u32 % tiles_x, index as u32 / tiles_x);
                 let full = PixelRect { x0: tx * size, y0: ty * size, x1: (tx + 1) * size, y1: (ty + 1) * size };
                 let rect = full.intersect(image).expect("every tile overlaps the image");
                 Tile { index, rect, size, color, depth }
-            })
+            },
+        )
     }
 
     /// The colour of pixel `(x, y)`.

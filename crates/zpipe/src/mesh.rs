@@ -163,6 +163,18 @@ impl Mesh {
         &self.triangles
     }
 
+    /// The mesh's own normals (empty without them).
+    #[must_use]
+    pub fn normals(&self) -> &[Vec3] {
+        &self.normals
+    }
+
+    /// Per triangle, indices into [`Mesh::normals`], when every triangle has normals.
+    #[must_use]
+    pub fn normal_triangles(&self) -> Option<&[[u32; 3]]> {
+        self.normal_triangles.as_deref()
+    }
+
     /// Whether every triangle has normals of its own.
     #[must_use]
     pub fn has_normals(&self) -> bool {

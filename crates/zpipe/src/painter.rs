@@ -34,7 +34,8 @@ mod tests {
     use super::*;
 
     fn triangle_at(z: f32) -> Mesh {
-        Mesh::new(vec![Vec3::new(0.0, 0.0, z), Vec3::new(1.0, 0.0, z), Vec3::new(0.0, 1.0, z)], vec![[0, 1, 2]]).unwrap()
+        Mesh::new(vec![Vec3::new(0.0, 0.0, z), Vec3::new(1.0, 0.0, z), Vec3::new(0.0, 1.0, z)], vec![[0, 1, 2]])
+            .unwrap()
     }
 
     #[test]

@@ -17,7 +17,8 @@ use crate::state::DepthMode;
 pub fn rasterize<S: Shader>(tile: &mut Tile<'_>, tri: &TriangleSetup<S::Varyings>, shader: &S, depth: DepthMode) {
     let Some(rect) = tri.bbox.intersect(tile.rect) else { return };
     let [e0, e1, e2] = tri.edges;
-    let (step_x, step_y) = ([e0.dx, e1.dx, e2.dx].map(|d| d * SUBPIXEL_ONE), [e0.dy, e1.dy, e2.dy].map(|d| d * SUBPIXEL_ONE));
+    let (step_x, step_y) =
+        ([e0.dx, e1.dx, e2.dx].map(|d| d * SUBPIXEL_ONE), [e0.dy, e1.dy, e2.dy].map(|d| d * SUBPIXEL_ONE));
     let (cx, cy) = (pixel_centre(i64::from(rect.x0)), pixel_centre(i64::from(rect.y0)));
     let mut row = tri.edges.map(|e| e.at(cx, cy));
     for y in rect.y0..rect.y1 {

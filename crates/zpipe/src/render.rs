@@ -91,7 +91,7 @@ impl SceneRenderer {
 }
 
 /// A prepared scene, with its shader type erased: one dynamic call per frame.
-trait Frame: Send {
+trait Frame: Send + Sync {
     fn draw(&mut self, target: &mut Framebuffer, clear: Clear);
 }
 
@@ -105,7 +105,7 @@ struct Prepared<S: Shader> {
 
 impl<S: Shader + Send> Frame for Prepared<S>
 where
-    S::Vertex: Send,
+    S::Vertex: Send + Sync,
 {
     fn draw(&mut self, target: &mut Framebuffer, clear: Clear) {
         let draws: Vec<Draw<'_, S>> = self.objects.iter().map(|(s, buffer)| Draw::new(s, buffer)).collect();
@@ -196,9 +196,15 @@ fn at_frequency<F: Surface + Send + 'static>(
     let smooth = |o: &Object| o.mesh.vertex_buffer(o.normals);
     let flat = |o: &Object| Ok::<VertexBuffer<FlatVertex>, MeshError>(o.mesh.flat_vertex_buffer());
     match frequency {
-        Frequency::Phong => build(ctx, rasterizer, smooth, |o| PerPixel { spaces: ctx.spaces(o, space), surface: surface(o) }),
-        Frequency::Gouraud => build(ctx, rasterizer, smooth, |o| PerVertex { spaces: ctx.spaces(o, space), surface: surface(o) }),
-        Frequency::Flat => build(ctx, rasterizer, flat, |o| PerTriangle { spaces: ctx.spaces(o, space), surface: surface(o) }),
+        Frequency::Phong => {
+            build(ctx, rasterizer, smooth, |o| PerPixel { spaces: ctx.spaces(o, space), surface: surface(o) })
+        }
+        Frequency::Gouraud => {
+            build(ctx, rasterizer, smooth, |o| PerVertex { spaces: ctx.spaces(o, space), surface: surface(o) })
+        }
+        Frequency::Flat => {
+            build(ctx, rasterizer, flat, |o| PerTriangle { spaces: ctx.spaces(o, space), surface: surface(o) })
+        }
     }
 }
 
@@ -210,7 +216,7 @@ fn build<S>(
 ) -> Result<Box<dyn Frame>, Error>
 where
     S: Shader + Send + 'static,
-    S::Vertex: Send,
+    S::Vertex: Send + Sync,
 {
     let scene = ctx.scene;
     let objects = scene

@@ -28,7 +28,7 @@ const UNORM8_MAGIC: f32 = 32768.0;
 #[inline]
 #[must_use]
 pub fn unorm8(x: f32) -> u8 {
-    if !(x > 0.0) {
+    if x.is_nan() || x <= 0.0 {
         return 0;
     }
     // x · 255/256 lands in [0, 1); + 2^15 puts the multiple of 1/256 nearest to it in the low

@@ -130,10 +130,7 @@ fn to_window(clip: Vec4, viewport: PixelRect) -> WindowVertex {
     let inv_w = 1.0 / clip.w;
     let ndc = clip.truncate() * inv_w;
     let (half_w, half_h) = (viewport.x1 as f32 * 0.5, viewport.y1 as f32 * 0.5);
-    WindowVertex {
-        position: Vec3::new((ndc.x + 1.0) * half_w, (1.0 - ndc.y) * half_h, ndc.z * 0.5 + 0.5),
-        inv_w,
-    }
+    WindowVertex { position: Vec3::new((ndc.x + 1.0) * half_w, (1.0 - ndc.y) * half_h, ndc.z * 0.5 + 0.5), inv_w }
 }
 
 /// The pixels whose centres lie inside the snapped bounding box, clamped to the viewport.
@@ -141,7 +138,7 @@ fn pixel_bounds(p: &[FixedPoint; 3], viewport: PixelRect) -> Option<PixelRect> {
     let axis = |i: usize, hi: u32| {
         let lo = first_pixel_at_or_after(p[0][i].min(p[1][i]).min(p[2][i])).max(0);
         let last = last_pixel_at_or_before(p[0][i].max(p[1][i]).max(p[2][i])).min(i64::from(hi) - 1);
-        (lo <= last).then_some((lo as u32, last as u32 + 1))
+        (lo <= last).then(|| (lo as u32, last as u32 + 1))
     };
     let ((x0, x1), (y0, y1)) = (axis(0, viewport.x1)?, axis(1, viewport.y1)?);
     Some(PixelRect { x0, y0, x1, y1 })

@@ -52,7 +52,9 @@ pub fn cube() -> Mesh {
     let triangles = faces.iter().flat_map(|([a, b, c, d], _)| [[*a, *b, *c], [*a, *c, *d]]).collect();
     let normals = faces.iter().map(|(_, n)| *n).collect();
     let normal_triangles = (0..6).flat_map(|f| [[f; 3], [f; 3]]).collect();
-    Mesh::new(positions, triangles).and_then(|m| m.with_normals(normals, normal_triangles)).expect("valid by construction")
+    Mesh::new(positions, triangles)
+        .and_then(|m| m.with_normals(normals, normal_triangles))
+        .expect("valid by construction")
 }
 
 fn sign(bit: u32) -> f32 {
@@ -84,7 +86,9 @@ pub fn sphere() -> Mesh {
     }
     let normals = positions.clone();
     let normal_triangles = triangles.clone();
-    Mesh::new(positions, triangles).and_then(|m| m.with_normals(normals, normal_triangles)).expect("valid by construction")
+    Mesh::new(positions, triangles)
+        .and_then(|m| m.with_normals(normals, normal_triangles))
+        .expect("valid by construction")
 }
 
 /// The square `[−1, 1]²` in the xz-plane, facing +y.
@@ -95,7 +99,11 @@ pub fn plane() -> Mesh {
     let positions = (0..=n).flat_map(|j| (0..=n).map(move |i| Vec3::new(coord(i), 0.0, coord(j)))).collect();
     let at = |i: u32, j: u32| j * (n + 1) + i;
     let triangles: Vec<[u32; 3]> = (0..n)
-        .flat_map(|j| (0..n).flat_map(move |i| [[at(i, j), at(i, j + 1), at(i + 1, j)], [at(i + 1, j), at(i, j + 1), at(i + 1, j + 1)]]))
+        .flat_map(|j| {
+            (0..n).flat_map(move |i| {
+                [[at(i, j), at(i, j + 1), at(i + 1, j)], [at(i + 1, j), at(i, j + 1), at(i + 1, j + 1)]]
+            })
+        })
         .collect();
     let normal_triangles = vec![[0; 3]; triangles.len()];
     Mesh::new(positions, triangles)

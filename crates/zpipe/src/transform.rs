@@ -25,7 +25,8 @@ impl Rotation {
         let Some(k) = self.axis.try_normalize() else { return DMat3::IDENTITY };
         let (sin, cos) = self.degrees.to_radians().sin_cos();
         let kk = DMat3::from_cols(k * k.x, k * k.y, k * k.z);
-        let cross = DMat3::from_cols(DVec3::new(0.0, k.z, -k.y), DVec3::new(-k.z, 0.0, k.x), DVec3::new(k.y, -k.x, 0.0));
+        let cross =
+            DMat3::from_cols(DVec3::new(0.0, k.z, -k.y), DVec3::new(-k.z, 0.0, k.x), DVec3::new(k.y, -k.x, 0.0));
         kk + (DMat3::IDENTITY - kk) * cos + cross * sin
     }
 }

@@ -14,9 +14,5 @@ const VERTICES_PER_TASK: usize = 1024;
 
 /// Shades every vertex of `vertices` into `out` (whose allocation is reused).
 pub fn process<S: Shader>(shader: &S, vertices: &[S::Vertex], out: &mut Vec<ClipVertex<S::Varyings>>) {
-    vertices
-        .par_iter()
-        .with_min_len(VERTICES_PER_TASK)
-        .map(|v| shader.vertex(v))
-        .collect_into_vec(out);
+    vertices.par_iter().with_min_len(VERTICES_PER_TASK).map(|v| shader.vertex(v)).collect_into_vec(out);
 }

@@ -1,0 +1,88 @@
+//! The command line, as clap derives it.
+
+use std::path::PathBuf;
+
+use clap::{Args, Parser, Subcommand};
+use zpipe::fixed::MAX_IMAGE_SIZE;
+use zpipe::{CullMode, Frequency, ShaderKind, Visibility};
+
+/// A fast, correct software graphics pipeline: z-buffer, Blinn-Phong, flat / Gouraud / Phong.
+///
+/// With no arguments, renders the built-in default scene (GAMES101 assignment 3's spot cow)
+/// to ./output.png.
+#[derive(Debug, Parser)]
+#[command(name = "zpipe", version, propagate_version = true)]
+pub struct Cli {
+    /// What to do (default: render).
+    #[command(subcommand)]
+    pub command: Option<Command>,
+}
+
+/// The subcommands.
+#[derive(Debug, Subcommand)]
+pub enum Command {
+    /// Render a scene file or a mesh to a PNG.
+    Render(RenderArgs),
+}
+
+/// `zpipe render`.
+#[derive(Debug, Args, Default)]
+pub struct RenderArgs {
+    /// A scene file (.toml), a mesh (.obj, or builtin:cube|sphere|plane|spot), or nothing for
+    /// the built-in default scene. A mesh is centred, scaled to fit the default camera's view
+    /// and drawn with the default camera, lights and material.
+    pub input: Option<PathBuf>,
+
+    /// Where to write the PNG (written atomically).
+    #[arg(short, long, default_value = "output.png")]
+    pub output: PathBuf,
+
+    /// Image width in pixels (overrides the scene).
+    #[arg(long, value_parser = clap::value_parser!(u32).range(1..=i64::from(MAX_IMAGE_SIZE)))]
+    pub width: Option<u32>,
+
+    /// Image height in pixels (overrides the scene).
+    #[arg(long, value_parser = clap::value_parser!(u32).range(1..=i64::from(MAX_IMAGE_SIZE)))]
+    pub height: Option<u32>,
+
+    /// Surface shader (overrides the scene).
+    #[arg(long, value_parser = names(ShaderKind::NAMES))]
+    pub shader: Option<String>,
+
+    /// Shading frequency (overrides the scene).
+    #[arg(long, value_parser = names(Frequency::NAMES))]
+    pub frequency: Option<String>,
+
+    /// Hidden-surface removal (overrides the scene).
+    #[arg(long, value_parser = names(Visibility::NAMES))]
+    pub visibility: Option<String>,
+
+    /// Face culling (overrides the scene).
+    #[arg(long, value_parser = names(CullMode::NAMES))]
+    pub cull: Option<String>,
+
+    /// Worker threads (default: all cores). The image does not depend on it.
+    #[arg(long, value_parser = clap::value_parser!(u16).range(1..=1024))]
+    pub threads: Option<u16>,
+
+    /// Render the frame N times after one warm-up frame and report per-frame times.
+    #[arg(long, default_value_t = 1, value_parser = clap::value_parser!(u32).range(1..))]
+    pub frames: u32,
+
+    /// Print one JSON object with the image size, triangle count and timings on stdout.
+    #[arg(long)]
+    pub json: bool,
+
+    /// Rasterizer: "tiled" (fast) or "reference" (the simple oracle: slow, one thread).
+    #[arg(long, default_value = "tiled", value_parser = ["tiled", "reference"])]
+    pub rasterizer: String,
+
+    /// Tile side in pixels, a power of two in 8..=1024. The image does not depend on it.
+    #[arg(long, default_value_t = zpipe::framebuffer::DEFAULT_TILE_SIZE)]
+    pub tile_size: u32,
+}
+
+/// A clap parser that accepts exactly the names of an enum's values.
+fn names<T>(table: &'static [(&'static str, T)]) -> clap::builder::PossibleValuesParser {
+    clap::builder::PossibleValuesParser::new(table.iter().map(|(name, _)| *name))
+}

@@ -1,0 +1,201 @@
+//! The `zpipe` command end to end: outputs, the JSON report, exit codes and, for every kind of
+//! bad input, the exact one-line message — with no output file left behind.
+
+use std::path::PathBuf;
+use std::process::{Command, Output};
+
+/// A scratch folder with a scene, meshes and an output path, removed when dropped.
+struct Sandbox {
+    dir: tempfile::TempDir,
+}
+
+impl Sandbox {
+    fn new() -> Self {
+        Self { dir: tempfile::tempdir().expect("create a temporary folder") }
+    }
+
+    fn path(&self, name: &str) -> PathBuf {
+        self.dir.path().join(name)
+    }
+
+    fn write(&self, name: &str, text: &str) -> PathBuf {
+        let path = self.path(name);
+        std::fs::write(&path, text).expect("write a test file");
+        path
+    }
+
+    /// Runs `zpipe ARGS` in the sandbox.
+    fn run(&self, args: &[&str]) -> Output {
+        Command::new(env!("CARGO_BIN_EXE_zpipe")).args(args).current_dir(self.dir.path()).output().expect("run zpipe")
+    }
+
+    /// Runs `zpipe render ARGS -o out.png`, expecting failure: returns the exit code and the
+    /// single line on stderr, and checks that no output file appeared.
+    fn fail(&self, args: &[&str]) -> (i32, String) {
+        let mut all = vec!["render"];
+        all.extend_from_slice(args);
+        all.extend_from_slice(&["-o", "out.png"]);
+        let out = self.run(&all);
+        assert!(!out.status.success(), "zpipe {all:?} succeeded");
+        assert!(!self.path("out.png").exists(), "zpipe {all:?} left an output file");
+        let stderr = String::from_utf8_lossy(&out.stderr).into_owned();
+        (out.status.code().expect("an exit code"), stderr)
+    }
+}
+
+const TRIANGLE_OBJ: &str = "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n";
+
+fn scene_with(extra: &str) -> String {
+    format!("{extra}\n[[object]]\nmesh = \"builtin:cube\"\n")
+}
+
+/// The one error line for input that is wrong at run time (exit 1).
+fn runtime_error(sandbox: &Sandbox, args: &[&str]) -> String {
+    let (code, stderr) = sandbox.fail(args);
+    assert_eq!(code, 1, "{stderr}");
+    assert_eq!(stderr.lines().count(), 1, "one line: {stderr}");
+    stderr.trim_end().strip_prefix("zpipe: error: ").unwrap_or_else(|| panic!("no prefix: {stderr}")).to_owned()
+}
+
+#[test]
+fn no_arguments_renders_the_default_scene_to_output_png() {
+    let sandbox = Sandbox::new();
+    let out = sandbox.run(&[]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let (width, height, rgb) = zpipe_io::image::read_png(&sandbox.path("output.png")).unwrap();
+    assert_eq!((width, height), (700, 700));
+    let covered = rgb.chunks_exact(3).filter(|p| p != &[0, 0, 0]).count();
+    assert_eq!(covered, 60768, "the cow covers what it covers in llvmpipe");
+}
+
+#[test]
+fn json_reports_one_object_with_the_documented_fields() {
+    let sandbox = Sandbox::new();
+    let out = sandbox.run(&["render", "builtin:sphere", "--width", "64", "--height", "32", "--frames", "3", "--json"]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let stdout = String::from_utf8(out.stdout).unwrap();
+    assert_eq!(stdout.lines().count(), 1, "{stdout}");
+    let report: serde_json::Value = serde_json::from_str(&stdout).expect("valid JSON");
+    for key in ["width", "height", "triangles", "frames", "threads", "median_ms", "min_ms", "max_ms", "covered_pixels", "output"] {
+        assert!(report.get(key).is_some(), "missing {key} in {stdout}");
+    }
+    assert_eq!(report["width"], 64);
+    assert_eq!(report["height"], 32);
+    assert_eq!(report["frames"], 3);
+    assert_eq!(report["triangles"], 3968);
+    assert_eq!(report["output"], "output.png");
+    assert!(report["min_ms"].as_f64() <= report["median_ms"].as_f64());
+    // Radius 3/√3 seen from distance 10 at 45°: about 6.7 pixels in a 32-pixel-high image.
+    assert!(report["covered_pixels"].as_u64().unwrap() > 100, "the fitted sphere fills the middle");
+}
+
+#[test]
+fn the_image_does_not_depend_on_threads_or_tile_size() {
+    let sandbox = Sandbox::new();
+    let render = |extra: &[&str], out: &str| {
+        let mut args = vec!["render", "--width", "300", "--height", "200", "-o", out];
+        args.extend_from_slice(extra);
+        assert!(sandbox.run(&args).status.success());
+        std::fs::read(sandbox.path(out)).unwrap()
+    };
+    let one = render(&["--threads", "1"], "1.png");
+    assert_eq!(one, render(&["--threads", "2", "--tile-size", "16"], "2.png"));
+    assert_eq!(one, render(&["--threads", "3", "--tile-size", "128"], "3.png"));
+    assert_eq!(one, render(&["--rasterizer", "reference"], "ref.png"));
+}
+
+#[test]
+fn flags_override_the_scene() {
+    let sandbox = Sandbox::new();
+    let scene = sandbox.write("s.toml", &scene_with("[image]\nwidth = 50\nheight = 40\n"));
+    let args = ["render", scene.to_str().unwrap(), "--width", "20", "--shader", "depth", "--json"];
+    let out = sandbox.run(&args);
+    let report: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!((report["width"].as_u64(), report["height"].as_u64()), (Some(20), Some(40)));
+}
+
+#[test]
+fn degenerate_triangles_are_skipped_silently() {
+    let sandbox = Sandbox::new();
+    sandbox.write("m.obj", &format!("{TRIANGLE_OBJ}v 2 2 0\nf 1 1 2\nf 1 4 4\n"));
+    let out = sandbox.run(&["render", "m.obj", "-o", "out.png"]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(sandbox.path("out.png").exists());
+}
+
+#[test]
+fn a_failed_run_keeps_an_existing_output() {
+    let sandbox = Sandbox::new();
+    std::fs::write(sandbox.path("keep.png"), b"precious").unwrap();
+    let out = sandbox.run(&["render", "missing.toml", "-o", "keep.png"]);
+    assert_eq!(out.status.code(), Some(1));
+    assert_eq!(std::fs::read(sandbox.path("keep.png")).unwrap(), b"precious");
+}
+
+#[test]
+fn missing_files_are_runtime_errors() {
+    let sandbox = Sandbox::new();
+    assert_eq!(runtime_error(&sandbox, &["missing.toml"]), "missing.toml: No such file or directory (os error 2)");
+    assert_eq!(runtime_error(&sandbox, &["missing.obj"]), "missing.obj: No such file or directory (os error 2)");
+    std::fs::create_dir(sandbox.path("folder.obj")).unwrap();
+    assert!(runtime_error(&sandbox, &["folder.obj"]).starts_with("folder.obj: "));
+}
+
+#[test]
+fn bad_meshes_name_file_and_line() {
+    let sandbox = Sandbox::new();
+    let cases = [
+        ("number.obj", "v 0 0 0\nv 1 0.5.0 0\n", "number.obj:2: bad vertex: expected `v x y z` with 3 numbers"),
+        (
+            "range.obj",
+            "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\nf 1 2 9\n",
+            "range.obj:5: vertex index 9 is out of range (3 in the file; OBJ indices start at 1)",
+        ),
+        ("nan.obj", "v 0 0 0\nv 1 0 0\nv 0 inf 0\nf 1 2 3\n", "nan.obj:3: vertex coordinate is not a finite number"),
+        ("empty.obj", "# nothing here\n", "empty.obj: no triangles (no face has 3 or more vertices)"),
+    ];
+    for (name, text, message) in cases {
+        sandbox.write(name, text);
+        assert_eq!(runtime_error(&sandbox, &[name]), message);
+    }
+}
+
+#[test]
+fn bad_scenes_name_the_key() {
+    let sandbox = Sandbox::new();
+    let cases = [
+        ("[camera]\nfov_y = 200\n", "[camera].fov_y"),
+        ("[camera]\nnear = 0.0\n", "[camera].near"),
+        ("[camera]\nnear = 2.0\nfar = 1.0\n", "[camera].far"),
+        ("[image]\nwidth = 0\n", "[image].width"),
+        ("[image]\nheight = 16385\n", "[image].height"),
+        ("[render]\nshadows = true\n", "[render]"),
+        ("[render]\ncull = 3\n", "[render].cull"),
+    ];
+    for (text, key) in cases {
+        sandbox.write("s.toml", &scene_with(text));
+        let message = runtime_error(&sandbox, &["s.toml"]);
+        assert!(message.starts_with(&format!("s.toml: {key}: ")), "{text:?} gave {message:?}");
+    }
+    sandbox.write("m.toml", "[[object]]\nmesh = \"nowhere.obj\"\n");
+    assert!(runtime_error(&sandbox, &["m.toml"]).starts_with("m.toml: [[object]] #1.mesh: no such file"));
+}
+
+#[test]
+fn usage_errors_exit_with_2() {
+    let sandbox = Sandbox::new();
+    for args in [&["--width", "0"][..], &["--height", "16385"], &["--shader", "toon"], &["--threads", "0"], &["--bogus"]] {
+        let (code, stderr) = sandbox.fail(args);
+        assert_eq!(code, 2, "{args:?}: {stderr}");
+    }
+}
+
+#[test]
+fn help_is_there_for_every_subcommand() {
+    let sandbox = Sandbox::new();
+    for args in [&["--help"][..], &["render", "--help"]] {
+        let out = sandbox.run(args);
+        assert!(out.status.success());
+        assert!(String::from_utf8_lossy(&out.stdout).contains("Usage: zpipe"));
+    }
+}

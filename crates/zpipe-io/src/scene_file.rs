@@ -1,1 +1,0 @@
-pub fn load_scene() {}

@@ -1,0 +1,45 @@
+//! Helpers shared by the image tests: render a scene file, compare images, keep failures.
+
+use std::path::{Path, PathBuf};
+
+use zpipe::SceneRenderer;
+
+/// An 8-bit RGB image, row 0 at the top.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Image {
+    pub width: u32,
+    pub height: u32,
+    pub rgb: Vec<u8>,
+}
+
+/// The folder of this crate's test data.
+pub fn data_dir(sub: &str) -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("tests").join(sub)
+}
+
+/// Renders the scene file at `path` exactly as `zpipe render` would, and returns the image
+/// and the background colour as encoded in it.
+pub fn render(path: &Path) -> (Image, [u8; 3]) {
+    let scene = zpipe_io::load_scene(path).unwrap_or_else(|e| panic!("{e}"));
+    let mut renderer = SceneRenderer::new(&scene).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+    renderer.render();
+    let mut rgb = Vec::new();
+    renderer.to_rgb8(&mut rgb);
+    (Image { width: scene.image.width, height: scene.image.height, rgb }, renderer.background_rgb8())
+}
+
+/// Reads a PNG.
+pub fn read(path: &Path) -> Image {
+    let (width, height, rgb) = zpipe_io::image::read_png(path).unwrap_or_else(|e| panic!("{e}"));
+    Image { width, height, rgb }
+}
+
+/// Writes `image` under `target/tmp/<folder>/<name>.png` and returns the path, so that a
+/// failing comparison can say where to look.
+pub fn keep(folder: &str, name: &str, image: &Image) -> PathBuf {
+    let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join(folder);
+    std::fs::create_dir_all(&dir).expect("create the output folder");
+    let path = dir.join(format!("{name}.png"));
+    zpipe_io::image::write_png(&path, image.width, image.height, &image.rgb).expect("write the actual image");
+    path
+}
