@@ -76,7 +76,18 @@ fn json_reports_one_object_with_the_documented_fields() {
     let stdout = String::from_utf8(out.stdout).unwrap();
     assert_eq!(stdout.lines().count(), 1, "{stdout}");
     let report: serde_json::Value = serde_json::from_str(&stdout).expect("valid JSON");
-    for key in ["width", "height", "triangles", "frames", "threads", "median_ms", "min_ms", "max_ms", "covered_pixels", "output"] {
+    for key in [
+        "width",
+        "height",
+        "triangles",
+        "frames",
+        "threads",
+        "median_ms",
+        "min_ms",
+        "max_ms",
+        "covered_pixels",
+        "output",
+    ] {
         assert!(report.get(key).is_some(), "missing {key} in {stdout}");
     }
     assert_eq!(report["width"], 64);
@@ -184,7 +195,9 @@ fn bad_scenes_name_the_key() {
 #[test]
 fn usage_errors_exit_with_2() {
     let sandbox = Sandbox::new();
-    for args in [&["--width", "0"][..], &["--height", "16385"], &["--shader", "toon"], &["--threads", "0"], &["--bogus"]] {
+    for args in
+        [&["--width", "0"][..], &["--height", "16385"], &["--shader", "toon"], &["--threads", "0"], &["--bogus"]]
+    {
         let (code, stderr) = sandbox.fail(args);
         assert_eq!(code, 2, "{args:?}: {stderr}");
     }
