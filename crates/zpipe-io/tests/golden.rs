@@ -33,14 +33,7 @@ macro_rules! goldens {
 
         #[test]
         fn every_golden_scene_has_a_test() {
-            let tested = [$(stringify!($name)),*];
-            for entry in std::fs::read_dir(data_dir("golden")).unwrap() {
-                let path = entry.unwrap().path();
-                if path.extension().is_some_and(|e| e == "toml") {
-                    let stem = path.file_stem().unwrap().to_string_lossy().into_owned();
-                    assert!(tested.contains(&stem.as_str()), "{} has no test in golden.rs", path.display());
-                }
-            }
+            common::assert_every_scene_is_tested("golden", &[$(stringify!($name)),*]);
         }
     };
 }

@@ -63,14 +63,7 @@ macro_rules! llvmpipe_scenes {
 
         #[test]
         fn every_scene_file_has_a_test() {
-            let tested = [$(stringify!($name)),*];
-            for entry in std::fs::read_dir(data_dir("llvmpipe")).unwrap() {
-                let path = entry.unwrap().path();
-                if path.extension().is_some_and(|e| e == "toml") {
-                    let stem = path.file_stem().unwrap().to_string_lossy().into_owned();
-                    assert!(tested.contains(&stem.as_str()), "{} has no test in llvmpipe.rs", path.display());
-                }
-            }
+            common::assert_every_scene_is_tested("llvmpipe", &[$(stringify!($name)),*]);
         }
     };
 }

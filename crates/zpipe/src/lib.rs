@@ -56,7 +56,7 @@ pub use draw::{Draw, Order, Pass, Pipeline, Rasterizer, TriangleRef, VertexBuffe
 pub use error::Error;
 pub use framebuffer::Framebuffer;
 pub use mesh::{Mesh, MeshError, NormalsMode};
-pub use render::{SceneRenderer, rgb8_to_linear};
+pub use render::SceneRenderer;
 pub use resolve::Encoding;
 pub use scene::{Frequency, ImageSettings, Lighting, Object, RenderSettings, Scene, ShaderKind, Visibility};
 pub use shader::{ClipVertex, Flat, Fragment, Shader, Varyings};

@@ -4,7 +4,7 @@
 //! the painter's sort); [`SceneRenderer::render`] draws one frame into a framebuffer it keeps,
 //! so frame after frame reuses every buffer.
 
-use glam::{DMat3, DMat4, Vec3};
+use glam::{DMat3, DMat4};
 
 use crate::draw::{Draw, Order, Pass, Pipeline, Rasterizer, TriangleRef, VertexBuffer};
 use crate::framebuffer::Framebuffer;
@@ -234,10 +234,4 @@ where
     };
     let state = state.with_cull(scene.render.cull);
     Ok(Box::new(Prepared { objects, painter_order, state, pipeline: Pipeline::new(rasterizer) }))
-}
-
-/// Linear RGB of a colour given as 8-bit sRGB-free components, e.g. `(148, 121, 92)`.
-#[must_use]
-pub fn rgb8_to_linear(rgb: [u8; 3]) -> Vec3 {
-    Vec3::new(f32::from(rgb[0]), f32::from(rgb[1]), f32::from(rgb[2])) / 255.0
 }

@@ -43,3 +43,15 @@ pub fn keep(folder: &str, name: &str, image: &Image) -> PathBuf {
     zpipe_io::image::write_png(&path, image.width, image.height, &image.rgb).expect("write the actual image");
     path
 }
+
+/// Fails if a `.toml` file in `tests/<folder>` is not among `tested`, so that a new scene
+/// file cannot be forgotten.
+pub fn assert_every_scene_is_tested(folder: &str, tested: &[&str]) {
+    for entry in std::fs::read_dir(data_dir(folder)).expect("read the test data folder") {
+        let path = entry.expect("a folder entry").path();
+        if path.extension().is_some_and(|e| e == "toml") {
+            let stem = path.file_stem().unwrap_or_default().to_string_lossy().into_owned();
+            assert!(tested.contains(&stem.as_str()), "{} has no test", path.display());
+        }
+    }
+}
