@@ -80,9 +80,12 @@ impl<V: Varyings> Polygon<V> {
         &self.vertices[..self.len]
     }
 
-    fn push(&mut self, v: ClipVertex<V>) {
-        self.vertices[self.len] = v;
+    /// Appends `v`; `false` when the polygon is full.
+    fn push(&mut self, v: ClipVertex<V>) -> bool {
+        let Some(slot) = self.vertices.get_mut(self.len) else { return false };
+        *slot = v;
         self.len += 1;
+        true
     }
 }
 
@@ -101,8 +104,8 @@ pub fn clip_triangle<V: Varyings>(volume: &ClipVolume, tri: &[ClipVertex<V>; 3])
     if crossed == 0 {
         return Clipped::Inside;
     }
-    let mut poly = Polygon { vertices: [tri[0]; MAX_POLYGON], len: 0 };
-    tri.iter().for_each(|&v| poly.push(v));
+    let mut poly = Polygon { vertices: [tri[0]; MAX_POLYGON], len: 3 };
+    poly.vertices[..3].copy_from_slice(tri);
     for plane in (0..PLANES).filter(|p| crossed & (1 << p) != 0) {
         poly = clip_polygon(volume, &poly, plane);
         if poly.len < 3 {
@@ -113,18 +116,27 @@ pub fn clip_triangle<V: Varyings>(volume: &ClipVolume, tri: &[ClipVertex<V>; 3])
 }
 
 /// One Sutherland–Hodgman pass: the part of `poly` inside `plane`.
+///
+/// In exact arithmetic a convex polygon gains at most one vertex per plane. Rounding can break
+/// that only for degenerate input (vertices at the eye, where every plane meets, or
+/// coordinates that overflow to infinity); such a polygon comes back empty (dropped) rather
+/// than overflowing, and so does one with a non-finite intersection.
 fn clip_polygon<V: Varyings>(volume: &ClipVolume, poly: &Polygon<V>, plane: usize) -> Polygon<V> {
     let mut out = Polygon { vertices: poly.vertices, len: 0 };
+    let dropped = Polygon { vertices: poly.vertices, len: 0 };
     let verts = poly.vertices();
     for (i, &a) in verts.iter().enumerate() {
         let b = verts[(i + 1) % verts.len()];
         let (da, db) = (volume.distances(a.position)[plane], volume.distances(b.position)[plane]);
         let (a_in, b_in) = (da >= 0.0, db >= 0.0);
-        if a_in {
-            out.push(a);
+        if a_in && !out.push(a) {
+            return dropped;
         }
         if a_in != b_in {
-            out.push(if a_in { intersect(a, da, b, db) } else { intersect(b, db, a, da) });
+            let new = if a_in { intersect(a, da, b, db) } else { intersect(b, db, a, da) };
+            if !new.position.is_finite() || !out.push(new) {
+                return dropped;
+            }
         }
     }
     out

@@ -18,7 +18,7 @@ use crate::Error;
 use crate::bin::{Bins, TileGrid};
 use crate::clip::{ClipVolume, Clipped, clip_triangle};
 use crate::framebuffer::{Framebuffer, PixelRect};
-use crate::setup::{TriangleSetup, setup_triangle};
+use crate::setup::{TriangleSetup, setup_polygon};
 use crate::shader::{ClipVertex, Shader, Varyings};
 use crate::state::{Clear, CullMode, RasterState};
 use crate::{raster, raster_ref, vertex};
@@ -300,12 +300,7 @@ fn process_triangle<V: Varyings>(
 ) {
     match clip_triangle(volume, &tri) {
         Clipped::Outside => {}
-        Clipped::Inside => out.extend(setup_triangle(tri, viewport, cull, draw)),
-        Clipped::Polygon(polygon) => {
-            let v = polygon.vertices();
-            for i in 1..v.len() - 1 {
-                out.extend(setup_triangle([v[0], v[i], v[i + 1]], viewport, cull, draw));
-            }
-        }
+        Clipped::Inside => setup_polygon(&tri, viewport, cull, draw, out),
+        Clipped::Polygon(polygon) => setup_polygon(polygon.vertices(), viewport, cull, draw, out),
     }
 }

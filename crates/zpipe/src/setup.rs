@@ -1,16 +1,16 @@
 //! Stage 2b, triangle setup: perspective divide, viewport transform, snapping to fixed
 //! point, face culling, and the edge functions and interpolation data the rasterizer uses.
 //!
-//! In: three clip-space vertices (after clipping). Out: a [`TriangleSetup`], or `None` for a
-//! triangle that is culled, has zero area after snapping, or covers no pixel centre.
+//! In: a clipped primitive — a triangle, or the convex polygon clipping left of one — as
+//! clip-space vertices. Out: [`TriangleSetup`]s, none for a primitive that is culled, has
+//! zero area after snapping, or covers no pixel centre.
 //!
 //! Raster space is window space with y pointing down: `x = (x_ndc + 1) · width/2`,
 //! `y = (1 − y_ndc) · height/2`, so row 0 is the top of the image and a triangle that is
 //! counter-clockwise in window space (front-facing) has a negative signed area here.
 
-use glam::{Vec3, Vec4};
-
-use crate::fixed::{self, first_pixel_at_or_after, last_pixel_at_or_before};
+use crate::clip::MAX_POLYGON;
+use crate::fixed::{self, GUARD_BAND_PX, first_pixel_at_or_after, last_pixel_at_or_before};
 use crate::framebuffer::PixelRect;
 use crate::shader::{ClipVertex, Varyings};
 use crate::state::CullMode;
@@ -118,19 +118,40 @@ impl<V: Varyings> TriangleSetup<V> {
     }
 }
 
-/// A vertex after the perspective divide and viewport transform.
+/// A vertex after the perspective divide, the viewport transform and snapping.
 #[derive(Clone, Copy, Debug)]
-struct WindowVertex {
-    /// Raster-space x, y in pixels and window depth.
-    position: Vec3,
-    inv_w: f32,
+pub struct WindowVertex<V> {
+    /// Raster-space position in sub-pixel fixed point.
+    pub position: FixedPoint,
+    /// Window depth.
+    pub depth: f32,
+    /// `1 / w_clip`.
+    pub inv_w: f32,
+    /// The vertex's varyings.
+    pub varyings: V,
 }
 
-fn to_window(clip: Vec4, viewport: PixelRect) -> WindowVertex {
-    let inv_w = 1.0 / clip.w;
-    let ndc = clip.truncate() * inv_w;
-    let (half_w, half_h) = (viewport.x1 as f32 * 0.5, viewport.y1 as f32 * 0.5);
-    WindowVertex { position: Vec3::new((ndc.x + 1.0) * half_w, (1.0 - ndc.y) * half_h, ndc.z * 0.5 + 0.5), inv_w }
+/// The perspective divide, viewport transform and snap of one clip-space vertex; `None` for a
+/// vertex with no meaningful window position (NaN, or `w ≤ 0` left by rounding).
+///
+/// Clipping keeps vertices inside the guard band, but only up to `f32` rounding: a vertex the
+/// clipper creates next to the eye (`w ≈ 0`, only possible for clip coordinates that no
+/// perspective matrix produces) can have an `x / w` that is pure rounding error. Its exact
+/// position is on the guard band, so that is where it is clamped; this keeps every snapped
+/// coordinate inside the fixed-point budget.
+#[must_use]
+pub fn to_window<V: Varyings>(v: &ClipVertex<V>, viewport: PixelRect) -> Option<WindowVertex<V>> {
+    let inv_w = 1.0 / v.position.w;
+    let ndc = v.position.truncate() * inv_w;
+    let (width, height) = (viewport.x1 as f32, viewport.y1 as f32);
+    let x = (ndc.x + 1.0) * (width * 0.5);
+    let y = (1.0 - ndc.y) * (height * 0.5);
+    let depth = ndc.z * 0.5 + 0.5;
+    if !(x.is_finite() && y.is_finite() && depth.is_finite() && inv_w > 0.0) {
+        return None;
+    }
+    let guard = |v: f32, side: f32| fixed::snap(v.clamp(-GUARD_BAND_PX, side + GUARD_BAND_PX));
+    Some(WindowVertex { position: [guard(x, width), guard(y, height)], depth, inv_w, varyings: v.varyings })
 }
 
 /// The pixels whose centres lie inside the snapped bounding box, clamped to the viewport.
@@ -144,36 +165,62 @@ fn pixel_bounds(p: &[FixedPoint; 3], viewport: PixelRect) -> Option<PixelRect> {
     Some(PixelRect { x0, y0, x1, y1 })
 }
 
-/// Sets up one clipped triangle for rasterization into a viewport with origin 0.
-#[must_use]
-pub fn setup_triangle<V: Varyings>(
-    tri: [ClipVertex<V>; 3],
+/// Sets up a convex polygon — a triangle, or what clipping left of one — as a fan of
+/// triangles around its first vertex, appending them to `out`.
+///
+/// The polygon is one primitive: its facing comes from its whole snapped signed area and it
+/// is culled or kept as a whole. A fan piece that snapping has flipped or flattened (a sliver
+/// along an edge that clipping made almost zero-length) is dropped, so that no pixel is
+/// covered twice and no piece shows the wrong face.
+pub fn setup_polygon<V: Varyings>(
+    polygon: &[ClipVertex<V>],
     viewport: PixelRect,
     cull: CullMode,
     draw: u32,
-) -> Option<TriangleSetup<V>> {
+    out: &mut Vec<TriangleSetup<V>>,
+) {
+    debug_assert!((3..=MAX_POLYGON).contains(&polygon.len()));
     debug_assert_eq!((viewport.x0, viewport.y0), (0, 0));
-    let window = tri.map(|v| to_window(v.position, viewport));
-    if !window.iter().all(|v| v.position.is_finite() && v.inv_w > 0.0) {
-        return None;
+    let Some(first) = to_window(&polygon[0], viewport) else { return };
+    let mut window = [first; MAX_POLYGON];
+    for (w, v) in window.iter_mut().zip(polygon).skip(1) {
+        let Some(snapped) = to_window(v, viewport) else { return };
+        *w = snapped;
     }
-    let snapped = window.map(|v| [fixed::snap(v.position.x), fixed::snap(v.position.y)]);
-    let area = orient2d(snapped[0], snapped[1], snapped[2]);
+    let window = &window[..polygon.len()];
+    let fan = || (1..window.len() - 1).map(|i| [window[0], window[i], window[i + 1]]);
+    let area: i64 = fan().map(|[a, b, c]| orient2d(a.position, b.position, c.position)).sum();
     let front_facing = area < 0;
     if area == 0 || !cull.keeps(front_facing) {
+        return;
+    }
+    out.extend(fan().filter_map(|tri| setup_triangle(tri, front_facing, viewport, draw)));
+}
+
+/// Sets up one triangle of a primitive that faces `front_facing`; `None` if its own snapped
+/// area is zero or disagrees with that facing, or if it covers no pixel centre.
+#[must_use]
+fn setup_triangle<V: Varyings>(
+    tri: [WindowVertex<V>; 3],
+    front_facing: bool,
+    viewport: PixelRect,
+    draw: u32,
+) -> Option<TriangleSetup<V>> {
+    // Rasterize in positive order; swapping two vertices keeps each one's attributes.
+    let tri = if front_facing { [tri[0], tri[2], tri[1]] } else { tri };
+    let vertices = tri.map(|v| v.position);
+    let area = orient2d(vertices[0], vertices[1], vertices[2]);
+    if area <= 0 {
         return None;
     }
-    // Rasterize in positive order; swapping two vertices keeps each one's attributes.
-    let order = if front_facing { [0, 2, 1] } else { [0, 1, 2] };
-    let vertices = order.map(|i| snapped[i]);
     Some(TriangleSetup {
         vertices,
         edges: [0, 1, 2].map(|i| Edge::new(vertices[(i + 1) % 3], vertices[(i + 2) % 3])),
         bbox: pixel_bounds(&vertices, viewport)?,
-        inv_area: 1.0 / area.unsigned_abs() as f32,
-        depth: order.map(|i| window[i].position.z),
-        inv_w: order.map(|i| window[i].inv_w),
-        varyings: order.map(|i| tri[i].varyings),
+        inv_area: 1.0 / area as f32,
+        depth: tri.map(|v| v.depth),
+        inv_w: tri.map(|v| v.inv_w),
+        varyings: tri.map(|v| v.varyings),
         front_facing,
         draw,
     })
@@ -181,6 +228,8 @@ pub fn setup_triangle<V: Varyings>(
 
 #[cfg(test)]
 mod tests {
+    use glam::Vec4;
+
     use super::*;
     use crate::fixed::pixel_centre;
 
@@ -190,21 +239,34 @@ mod tests {
 
     const VIEWPORT: PixelRect = PixelRect { x0: 0, y0: 0, x1: 8, y1: 8 };
 
+    fn setup_all(polygon: &[ClipVertex<()>], cull: CullMode) -> Vec<TriangleSetup<()>> {
+        let mut out = Vec::new();
+        setup_polygon(polygon, VIEWPORT, cull, 0, &mut out);
+        out
+    }
+
+    /// The one triangle a triangle sets up into, if any.
+    fn setup_one(tri: [ClipVertex<()>; 3], cull: CullMode) -> Option<TriangleSetup<()>> {
+        let out = setup_all(&tri, cull);
+        assert!(out.len() <= 1);
+        out.first().copied()
+    }
+
     #[test]
     fn counter_clockwise_in_window_space_is_front_facing() {
         let ccw = [clip(-1.0, -1.0), clip(1.0, -1.0), clip(-1.0, 1.0)];
-        assert!(setup_triangle(ccw, VIEWPORT, CullMode::None, 0).unwrap().front_facing);
-        assert!(setup_triangle(ccw, VIEWPORT, CullMode::Front, 0).is_none());
-        assert!(setup_triangle(ccw, VIEWPORT, CullMode::Back, 0).is_some());
+        assert!(setup_one(ccw, CullMode::None).unwrap().front_facing);
+        assert!(setup_one(ccw, CullMode::Front).is_none());
+        assert!(setup_one(ccw, CullMode::Back).is_some());
         let cw = [clip(-1.0, -1.0), clip(-1.0, 1.0), clip(1.0, -1.0)];
-        assert!(!setup_triangle(cw, VIEWPORT, CullMode::None, 0).unwrap().front_facing);
-        assert!(setup_triangle(cw, VIEWPORT, CullMode::Back, 0).is_none());
+        assert!(!setup_one(cw, CullMode::None).unwrap().front_facing);
+        assert!(setup_one(cw, CullMode::Back).is_none());
     }
 
     #[test]
     fn edge_functions_are_positive_inside_and_match_orient2d() {
         let tri = [clip(-0.9, -0.8), clip(0.7, -0.2), clip(-0.1, 0.9)];
-        let s = setup_triangle(tri, VIEWPORT, CullMode::None, 0).unwrap();
+        let s = setup_one(tri, CullMode::None).unwrap();
         for (i, e) in s.edges.iter().enumerate() {
             let (a, b) = (s.vertices[(i + 1) % 3], s.vertices[(i + 2) % 3]);
             assert!(e.at(s.vertices[i][0], s.vertices[i][1]) > 0);
@@ -217,7 +279,7 @@ mod tests {
     #[test]
     fn barycentrics_reproduce_the_vertices() {
         let tri = [clip(-0.9, -0.8), clip(0.7, -0.2), clip(-0.1, 0.9)];
-        let s = setup_triangle(tri, VIEWPORT, CullMode::None, 0).unwrap();
+        let s = setup_one(tri, CullMode::None).unwrap();
         for (i, v) in s.vertices.iter().enumerate() {
             let b = s.barycentrics(s.edges.map(|e| e.at(v[0], v[1])));
             for (j, bj) in b.iter().enumerate() {
@@ -229,9 +291,20 @@ mod tests {
     #[test]
     fn degenerate_and_empty_triangles_are_dropped() {
         let line = [clip(-1.0, -1.0), clip(0.0, 0.0), clip(1.0, 1.0)];
-        assert!(setup_triangle(line, VIEWPORT, CullMode::None, 0).is_none());
+        assert!(setup_one(line, CullMode::None).is_none());
         // A sliver between two rows of pixel centres covers nothing.
         let sliver = [clip(-0.9, 0.01), clip(0.9, 0.01), clip(0.0, 0.1)];
-        assert!(setup_triangle(sliver, VIEWPORT, CullMode::None, 0).is_none());
+        assert!(setup_one(sliver, CullMode::None).is_none());
+    }
+
+    #[test]
+    fn a_fan_piece_flipped_by_snapping_is_dropped_and_the_polygon_keeps_one_facing() {
+        // A counter-clockwise quad whose last vertex lies just right of the diagonal v0–v2:
+        // the piece (v0, v2, v3) winds the wrong way.
+        let quad = [clip(-1.0, -1.0), clip(1.0, -1.0), clip(1.0, 1.0), clip(0.5, 0.49)];
+        let out = setup_all(&quad, CullMode::None);
+        assert_eq!(out.len(), 1);
+        assert!(out[0].front_facing);
+        assert!(setup_all(&quad, CullMode::Front).is_empty(), "the whole polygon is culled as front-facing");
     }
 }
