@@ -74,6 +74,7 @@ mod tests {
         let spot = load_mesh("builtin:spot", Path::new(".")).unwrap();
         assert_eq!(spot.triangles().len(), 5856);
         assert!(spot.has_normals());
+        assert_eq!(spot.tex_coords().len(), 3225);
         assert_eq!(default_scene().triangle_count(), 5856);
     }
 }

@@ -12,7 +12,7 @@
 use std::io::{BufRead, Read};
 use std::path::Path;
 
-use glam::Vec3;
+use glam::{Vec2, Vec3};
 use zpipe::{Mesh, MeshError};
 
 use crate::Error;
@@ -40,28 +40,70 @@ pub fn parse(bytes: &[u8], file: &Path) -> Result<Mesh, Error> {
         .map_err(|e| Error::Syntax { file: file.into(), line: reader.line(), message: describe(e) })?;
     let mesh_error = |e: MeshError| mesh_error(bytes, file, e);
 
-    let (mut positions, mut triangles, mut normals, mut normal_triangles) = (vec![], vec![], vec![], vec![]);
+    let mut mesh = Merged::default();
     for model in &models {
-        let m = &model.mesh;
-        let (base, normal_base) = (positions.len() as u32, normals.len() as u32);
-        positions.extend(m.positions.chunks_exact(3).map(|p| Vec3::new(p[0], p[1], p[2])));
-        triangles.extend(m.indices.chunks_exact(3).map(|t| [t[0] + base, t[1] + base, t[2] + base]));
+        mesh.append(&model.mesh, &survey);
+    }
+    let mut result = Mesh::new(mesh.positions, mesh.triangles).map_err(mesh_error)?;
+    if survey.every_face_has_normals {
+        result = result.with_normals(mesh.normals, mesh.normal_triangles).map_err(mesh_error)?;
+    }
+    if survey.every_face_has_tex_coords {
+        result = result.with_tex_coords(mesh.tex_coords, mesh.tex_coord_triangles).map_err(mesh_error)?;
+    }
+    Ok(result)
+}
+
+/// The models (`o` and `g` groups) of a file, appended into one mesh.
+#[derive(Default)]
+struct Merged {
+    positions: Vec<Vec3>,
+    triangles: Vec<[u32; 3]>,
+    normals: Vec<Vec3>,
+    normal_triangles: Vec<[u32; 3]>,
+    tex_coords: Vec<Vec2>,
+    tex_coord_triangles: Vec<[u32; 3]>,
+}
+
+impl Merged {
+    /// Appends one of tobj's models, its indices offset past what is already there; normals
+    /// and texture coordinates only when every face of the file has them.
+    fn append(&mut self, m: &tobj::Mesh, survey: &Survey) {
+        append_indexed(&mut self.positions, &mut self.triangles, (&m.positions, 3, Vec3::from_slice), &m.indices);
         if survey.every_face_has_normals {
-            normals.extend(m.normals.chunks_exact(3).map(|n| Vec3::new(n[0], n[1], n[2])));
-            let nt = m.normal_indices.chunks_exact(3);
-            normal_triangles.extend(nt.map(|t| [t[0] + normal_base, t[1] + normal_base, t[2] + normal_base]));
+            append_indexed(
+                &mut self.normals,
+                &mut self.normal_triangles,
+                (&m.normals, 3, Vec3::from_slice),
+                &m.normal_indices,
+            );
+        }
+        if survey.every_face_has_tex_coords {
+            let (uvs, uv_triangles) = (&mut self.tex_coords, &mut self.tex_coord_triangles);
+            append_indexed(uvs, uv_triangles, (&m.texcoords, 2, Vec2::from_slice), &m.texcoord_indices);
         }
     }
-    let mesh = Mesh::new(positions, triangles).map_err(mesh_error)?;
-    if survey.every_face_has_normals {
-        return mesh.with_normals(normals, normal_triangles).map_err(mesh_error);
-    }
-    Ok(mesh)
+}
+
+/// tobj's flat floats, how many make one value, and how to make it.
+type FlatValues<'a, T> = (&'a [f32], usize, fn(&[f32]) -> T);
+
+/// Appends tobj's values and their triangle `indices`, offset past the values already there.
+fn append_indexed<T>(
+    values: &mut Vec<T>,
+    triangles: &mut Vec<[u32; 3]>,
+    (new_values, width, from_slice): FlatValues<'_, T>,
+    indices: &[u32],
+) {
+    let base = values.len() as u32;
+    values.extend(new_values.chunks_exact(width).map(from_slice));
+    triangles.extend(indices.chunks_exact(3).map(|t| [t[0] + base, t[1] + base, t[2] + base]));
 }
 
 /// What the face survey learned.
 struct Survey {
     every_face_has_normals: bool,
+    every_face_has_tex_coords: bool,
 }
 
 /// Checks every `f` statement: at least three vertices, and every index in range (OBJ
@@ -69,7 +111,7 @@ struct Survey {
 fn survey_faces(bytes: &[u8]) -> Result<Survey, (usize, String)> {
     let total = count_elements(bytes);
     let mut seen = [0usize; 3];
-    let mut every_face_has_normals = true;
+    let (mut every_face_has_normals, mut every_face_has_tex_coords) = (true, true);
     for (number, line) in lines(bytes) {
         let mut words = line.split(|b| b.is_ascii_whitespace()).filter(|w| !w.is_empty());
         match words.next() {
@@ -83,6 +125,7 @@ fn survey_faces(bytes: &[u8]) -> Result<Survey, (usize, String)> {
                 }
                 for corner in corners {
                     let parts: Vec<&[u8]> = corner.split(|&b| b == b'/').collect();
+                    every_face_has_tex_coords &= parts.get(1).is_some_and(|p| !p.is_empty());
                     every_face_has_normals &= parts.get(2).is_some_and(|p| !p.is_empty());
                     for (kind, part) in parts.iter().enumerate().take(3).filter(|(_, p)| !p.is_empty()) {
                         check_index(part, kind, seen[kind], total[kind]).map_err(|m| (number, m))?;
@@ -92,7 +135,7 @@ fn survey_faces(bytes: &[u8]) -> Result<Survey, (usize, String)> {
             _ => {}
         }
     }
-    Ok(Survey { every_face_has_normals })
+    Ok(Survey { every_face_has_normals, every_face_has_tex_coords })
 }
 
 const ELEMENT_NAMES: [&str; 3] = ["vertex", "texture coordinate", "normal"];
@@ -241,6 +284,15 @@ mod tests {
         assert!(parse_str(with).unwrap().has_normals());
         let partly = format!("{with}v 0 0 1\nf 1 2 4\n");
         assert!(!parse_str(&partly).unwrap().has_normals());
+    }
+
+    #[test]
+    fn texture_coordinates_count_only_when_every_face_has_them() {
+        let with = "v 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\nvt 1 0\nvt 0.5 1\nf 1/1 2/2 3/3\n";
+        let mesh = parse_str(with).unwrap();
+        assert_eq!(mesh.tex_coords()[2], Vec2::new(0.5, 1.0));
+        assert_eq!(mesh.tex_coord_triangles(), Some(&[[0, 1, 2]][..]));
+        assert!(parse_str(&format!("{with}f 1 2 3\n")).unwrap().tex_coord_triangles().is_none());
     }
 
     #[test]

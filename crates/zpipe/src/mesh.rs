@@ -1,14 +1,14 @@
 //! Triangle meshes as loaded, and the vertex buffers each normals mode makes of them.
 //!
 //! A [`Mesh`] keeps the structure of an OBJ file: positions indexed per triangle, and
-//! optionally normals indexed separately. Vertex processing wants one index per vertex, so
+//! optionally normals and texture coordinates indexed separately. Vertex processing wants one index per vertex, so
 //! [`Mesh::vertex_buffer`] and [`Mesh::flat_vertex_buffer`] build a [`VertexBuffer`] that
 //! pairs each position with the normal the chosen mode gives it. Face normals and centroids
 //! are computed in `f64`, like the reference renderer.
 
 use std::collections::HashMap;
 
-use glam::{DVec3, Vec3};
+use glam::{DVec3, Vec2, Vec3};
 
 use crate::draw::VertexBuffer;
 
@@ -26,33 +26,35 @@ pub enum MeshError {
         /// Its coordinates.
         value: [f32; 3],
     },
-    /// A normal is NaN or infinite.
-    #[error("normal {normal} has a non-finite component ({value:?})")]
-    NonFiniteNormal {
-        /// 0-based index of the normal.
-        normal: usize,
-        /// Its components.
-        value: [f32; 3],
+    /// A normal or texture coordinate is NaN or infinite.
+    #[error("{what} {index} is not finite")]
+    NonFiniteAttribute {
+        /// "normal" or "texture coordinate".
+        what: &'static str,
+        /// Its 0-based index.
+        index: usize,
     },
-    /// A triangle refers past the end of the positions or normals.
+    /// A triangle refers past the end of the positions, normals or texture coordinates.
     #[error("triangle {triangle} uses {what} {index}, but there are only {len}")]
     IndexOutOfRange {
         /// 0-based index of the triangle.
         triangle: usize,
-        /// "position" or "normal".
+        /// "position", "normal" or "texture coordinate".
         what: &'static str,
         /// The bad index.
         index: u32,
-        /// The number of positions or normals.
+        /// The number of elements of that kind.
         len: usize,
     },
-    /// The mesh has a different number of normal triangles than position triangles.
-    #[error("{normals} normal triangles for {triangles} triangles")]
-    NormalTriangleCount {
+    /// An attribute is indexed by a different number of triangles than the positions.
+    #[error("{attribute_triangles} {what} triangles for {triangles} triangles")]
+    AttributeTriangleCount {
+        /// "normal" or "texture coordinate".
+        what: &'static str,
         /// Position triangles.
         triangles: usize,
-        /// Normal triangles.
-        normals: usize,
+        /// Attribute triangles.
+        attribute_triangles: usize,
     },
     /// `normals = "file"` on a mesh whose faces do not all have normals.
     #[error("not every face has a normal (normals = \"file\")")]
@@ -95,13 +97,43 @@ pub struct FlatVertex {
     pub normal: Vec3,
 }
 
-/// A triangle mesh with positions and, optionally, normals indexed separately.
+/// A vertex attribute indexed separately from the positions, as OBJ stores normals and
+/// texture coordinates: `triangles[i]` gives the attribute at the corners of triangle `i`.
+#[derive(Clone, Debug, PartialEq)]
+struct Indexed<T> {
+    values: Vec<T>,
+    triangles: Vec<[u32; 3]>,
+}
+
+impl<T: Copy> Indexed<T> {
+    /// Checks `values` and `triangles` against a mesh of `triangle_count` triangles.
+    fn new(
+        what: &'static str,
+        values: Vec<T>,
+        triangles: Vec<[u32; 3]>,
+        triangle_count: usize,
+        finite: impl Fn(&T) -> bool,
+    ) -> Result<Self, MeshError> {
+        if triangles.len() != triangle_count {
+            let attribute_triangles = triangles.len();
+            return Err(MeshError::AttributeTriangleCount { what, triangles: triangle_count, attribute_triangles });
+        }
+        if let Some(index) = values.iter().position(|v| !finite(v)) {
+            return Err(MeshError::NonFiniteAttribute { what, index });
+        }
+        check_indices(&triangles, values.len(), what)?;
+        Ok(Self { values, triangles })
+    }
+}
+
+/// A triangle mesh: positions and, optionally, normals and texture coordinates, each indexed
+/// separately.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Mesh {
     positions: Vec<Vec3>,
     triangles: Vec<[u32; 3]>,
-    normals: Vec<Vec3>,
-    normal_triangles: Option<Vec<[u32; 3]>>,
+    normals: Option<Indexed<Vec3>>,
+    tex_coords: Option<Indexed<Vec2>>,
 }
 
 fn check_indices(triangles: &[[u32; 3]], len: usize, what: &'static str) -> Result<(), MeshError> {
@@ -113,12 +145,8 @@ fn check_indices(triangles: &[[u32; 3]], len: usize, what: &'static str) -> Resu
     Ok(())
 }
 
-fn first_non_finite(v: &[Vec3]) -> Option<(usize, [f32; 3])> {
-    v.iter().position(|p| !p.is_finite()).map(|i| (i, v[i].to_array()))
-}
-
 impl Mesh {
-    /// A mesh without normals.
+    /// A mesh of positions only.
     ///
     /// # Errors
     /// [`MeshError`] for no triangles, a non-finite position or an index out of range.
@@ -126,11 +154,11 @@ impl Mesh {
         if triangles.is_empty() {
             return Err(MeshError::NoTriangles);
         }
-        if let Some((vertex, value)) = first_non_finite(&positions) {
-            return Err(MeshError::NonFinitePosition { vertex, value });
+        if let Some(vertex) = positions.iter().position(|p| !p.is_finite()) {
+            return Err(MeshError::NonFinitePosition { vertex, value: positions[vertex].to_array() });
         }
         check_indices(&triangles, positions.len(), "position")?;
-        Ok(Self { positions, triangles, normals: Vec::new(), normal_triangles: None })
+        Ok(Self { positions, triangles, normals: None, tex_coords: None })
     }
 
     /// The same mesh with normals: `normal_triangles[i]` gives the normals of triangle `i`.
@@ -138,17 +166,17 @@ impl Mesh {
     /// # Errors
     /// [`MeshError`] for a count mismatch, a non-finite normal or an index out of range.
     pub fn with_normals(self, normals: Vec<Vec3>, normal_triangles: Vec<[u32; 3]>) -> Result<Self, MeshError> {
-        if normal_triangles.len() != self.triangles.len() {
-            return Err(MeshError::NormalTriangleCount {
-                triangles: self.triangles.len(),
-                normals: normal_triangles.len(),
-            });
-        }
-        if let Some((normal, value)) = first_non_finite(&normals) {
-            return Err(MeshError::NonFiniteNormal { normal, value });
-        }
-        check_indices(&normal_triangles, normals.len(), "normal")?;
-        Ok(Self { normals, normal_triangles: Some(normal_triangles), ..self })
+        let normals = Indexed::new("normal", normals, normal_triangles, self.triangles.len(), |n| n.is_finite())?;
+        Ok(Self { normals: Some(normals), ..self })
+    }
+
+    /// The same mesh with texture coordinates, indexed per triangle like normals.
+    ///
+    /// # Errors
+    /// [`MeshError`] for a count mismatch, a non-finite coordinate or an index out of range.
+    pub fn with_tex_coords(self, uvs: Vec<Vec2>, uv_triangles: Vec<[u32; 3]>) -> Result<Self, MeshError> {
+        let uvs = Indexed::new("texture coordinate", uvs, uv_triangles, self.triangles.len(), |t| t.is_finite())?;
+        Ok(Self { tex_coords: Some(uvs), ..self })
     }
 
     /// Object-space positions.
@@ -166,19 +194,31 @@ impl Mesh {
     /// The mesh's own normals (empty without them).
     #[must_use]
     pub fn normals(&self) -> &[Vec3] {
-        &self.normals
+        self.normals.as_ref().map_or(&[], |n| &n.values)
     }
 
     /// Per triangle, indices into [`Mesh::normals`], when every triangle has normals.
     #[must_use]
     pub fn normal_triangles(&self) -> Option<&[[u32; 3]]> {
-        self.normal_triangles.as_deref()
+        self.normals.as_ref().map(|n| n.triangles.as_slice())
     }
 
     /// Whether every triangle has normals of its own.
     #[must_use]
     pub fn has_normals(&self) -> bool {
-        self.normal_triangles.is_some()
+        self.normals.is_some()
+    }
+
+    /// The mesh's texture coordinates (empty without them).
+    #[must_use]
+    pub fn tex_coords(&self) -> &[Vec2] {
+        self.tex_coords.as_ref().map_or(&[], |t| &t.values)
+    }
+
+    /// Per triangle, indices into [`Mesh::tex_coords`], when every triangle has them.
+    #[must_use]
+    pub fn tex_coord_triangles(&self) -> Option<&[[u32; 3]]> {
+        self.tex_coords.as_ref().map(|t| t.triangles.as_slice())
     }
 
     /// The axis-aligned bounding box `(min, max)` of the positions.
@@ -205,9 +245,9 @@ impl Mesh {
     /// # Errors
     /// [`MeshError::MissingNormals`] for [`NormalsMode::File`] on a mesh without normals.
     pub fn vertex_buffer(&self, mode: NormalsMode) -> Result<VertexBuffer<Vertex>, MeshError> {
-        let buffer = match (mode, &self.normal_triangles) {
+        let buffer = match (mode, &self.normals) {
             (NormalsMode::File, None) => return Err(MeshError::MissingNormals),
-            (NormalsMode::Auto | NormalsMode::File, Some(normal_triangles)) => self.file_normals(normal_triangles),
+            (NormalsMode::Auto | NormalsMode::File, Some(normals)) => self.file_normals(normals),
             (NormalsMode::Auto | NormalsMode::Face, _) => self.face_normals(),
             (NormalsMode::Smooth, _) => self.smooth_normals(),
         };
@@ -234,17 +274,17 @@ impl Mesh {
     }
 
     /// One vertex per distinct (position, normal) pair, in order of first use.
-    fn file_normals(&self, normal_triangles: &[[u32; 3]]) -> VertexBuffer<Vertex> {
+    fn file_normals(&self, normals: &Indexed<Vec3>) -> VertexBuffer<Vertex> {
         let mut index: HashMap<(u32, u32), u32> = HashMap::new();
         let mut vertices = Vec::new();
         let triangles = self
             .triangles
             .iter()
-            .zip(normal_triangles)
+            .zip(&normals.triangles)
             .map(|(p, n)| {
                 [0, 1, 2].map(|k| {
                     *index.entry((p[k], n[k])).or_insert_with(|| {
-                        let (position, normal) = (self.positions[p[k] as usize], self.normals[n[k] as usize]);
+                        let (position, normal) = (self.positions[p[k] as usize], normals.values[n[k] as usize]);
                         vertices.push(Vertex { position, normal });
                         (vertices.len() - 1) as u32
                     })
