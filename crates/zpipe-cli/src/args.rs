@@ -73,6 +73,11 @@ pub struct RenderArgs {
     #[arg(long)]
     pub json: bool,
 
+    /// Report the median time of each pipeline stage and its work counts (in the JSON as
+    /// "stages").
+    #[arg(long)]
+    pub stats: bool,
+
     /// Rasterizer: "tiled" (fast) or "reference" (the simple oracle: slow, one thread).
     #[arg(long, default_value = "tiled", value_parser = ["tiled", "reference"])]
     pub rasterizer: String,

@@ -71,6 +71,18 @@ impl Bins {
         }
     }
 
+    /// The number of (triangle, tile) entries.
+    #[must_use]
+    pub fn len(&self) -> usize {
+        self.entries.len()
+    }
+
+    /// Whether no triangle touches any tile.
+    #[must_use]
+    pub fn is_empty(&self) -> bool {
+        self.entries.is_empty()
+    }
+
     /// The triangles binned to tile `tile`, in drawing order.
     #[inline]
     #[must_use]

@@ -12,6 +12,8 @@
 //! order and each tile walks them in order, so every pixel sees its fragments in drawing
 //! order whatever the thread count or tile size.
 
+use std::time::{Duration, Instant};
+
 use rayon::prelude::*;
 
 use crate::Error;
@@ -133,6 +135,27 @@ impl<S: Shader> Pass<'_, S> {
     }
 }
 
+/// What one pass did, and how long each group of stages took.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct PassStats {
+    /// Vertices shaded.
+    pub vertices: usize,
+    /// Triangles submitted.
+    pub triangles: usize,
+    /// Triangles left after clipping, culling and setup (a clipped triangle can become several).
+    pub set_up: usize,
+    /// (triangle, tile) pairs binned.
+    pub binned: usize,
+    /// Fragments that passed the depth test and were shaded.
+    pub fragments: u64,
+    /// Vertex processing.
+    pub vertex: Duration,
+    /// Primitive assembly, clipping, setup and binning.
+    pub triangle: Duration,
+    /// Clearing, rasterization and fragment processing.
+    pub raster: Duration,
+}
+
 /// Which rasterizer turns triangles into fragments.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
 pub enum Rasterizer {
@@ -186,17 +209,41 @@ impl<V: Varyings> Pipeline<V> {
         Self { rasterizer, shaded: Vec::new(), chunks: Vec::new(), active_chunks: 0 }
     }
 
-    /// Runs `pass` into `target`.
+    /// Runs `pass` into `target`, and says what it did and where the time went.
     ///
     /// # Errors
     /// [`Error::TriangleRef`] if an explicit order names a triangle the draws do not have.
-    pub fn run<S: Shader<Varyings = V>>(&mut self, target: &mut Framebuffer, pass: &Pass<'_, S>) -> Result<(), Error> {
+    pub fn run<S: Shader<Varyings = V>>(
+        &mut self,
+        target: &mut Framebuffer,
+        pass: &Pass<'_, S>,
+    ) -> Result<PassStats, Error> {
         pass.validate()?;
+        let mut stats = PassStats::default();
+        let start = Instant::now();
         self.process_vertices(pass);
+        let vertices_done = Instant::now();
         self.plan_chunks(pass);
         self.process_triangles(pass, target.rect(), TileGrid::of(target));
-        self.rasterize(target, pass);
-        Ok(())
+        let triangles_done = Instant::now();
+        stats.fragments = self.rasterize(target, pass);
+        stats.vertex = vertices_done - start;
+        stats.triangle = triangles_done - vertices_done;
+        stats.raster = triangles_done.elapsed();
+        self.count(pass, &mut stats);
+        Ok(stats)
+    }
+
+    /// The work counts of the pass just run.
+    fn count<S: Shader<Varyings = V>>(&self, pass: &Pass<'_, S>, stats: &mut PassStats) {
+        stats.vertices = pass.draws.iter().map(|d| d.vertices.len()).sum();
+        stats.triangles = match pass.order {
+            Order::Submission => pass.draws.iter().map(|d| d.triangles.len()).sum(),
+            Order::Explicit(refs) => refs.len(),
+        };
+        let chunks = &self.chunks[..self.active_chunks];
+        stats.set_up = chunks.iter().map(|c| c.triangles.len()).sum();
+        stats.binned = chunks.iter().map(|c| c.bins.len()).sum();
     }
 
     /// Stage 1: shade every vertex of every draw once.
@@ -260,30 +307,31 @@ impl<V: Varyings> Pipeline<V> {
         });
     }
 
-    /// Stages 4 and 5: rasterize and shade, writing the framebuffer.
-    fn rasterize<S: Shader<Varyings = V>>(&self, target: &mut Framebuffer, pass: &Pass<'_, S>) {
+    /// Stages 4 and 5: rasterize and shade, writing the framebuffer; returns the number of
+    /// fragments shaded.
+    fn rasterize<S: Shader<Varyings = V>>(&self, target: &mut Framebuffer, pass: &Pass<'_, S>) -> u64 {
         let chunks = &self.chunks[..self.active_chunks];
         let depth = pass.state.depth;
         let shader_of = |tri: &TriangleSetup<V>| pass.draws[tri.draw as usize].shader;
         match self.rasterizer {
-            Rasterizer::Tiled => target.tiles_mut().for_each(|mut tile| {
-                if let Some(clear) = pass.clear {
-                    tile.clear(clear);
-                }
-                for chunk in chunks {
-                    for &t in chunk.bins.tile(tile.index) {
-                        let tri = &chunk.triangles[t as usize];
-                        raster::rasterize(&mut tile, tri, shader_of(tri), depth);
+            Rasterizer::Tiled => target
+                .tiles_mut()
+                .map(|mut tile| {
+                    if let Some(clear) = pass.clear {
+                        tile.clear(clear);
                     }
-                }
-            }),
+                    let index = tile.index;
+                    let binned =
+                        chunks.iter().flat_map(|c| c.bins.tile(index).iter().map(|&t| &c.triangles[t as usize]));
+                    binned.map(|tri| raster::rasterize(&mut tile, tri, shader_of(tri), depth)).sum::<u64>()
+                })
+                .sum(),
             Rasterizer::Reference => {
                 if let Some(clear) = pass.clear {
                     target.clear(clear);
                 }
-                for tri in chunks.iter().flat_map(|c| &c.triangles) {
-                    raster_ref::rasterize(target, tri, shader_of(tri), depth);
-                }
+                let all = chunks.iter().flat_map(|c| &c.triangles);
+                all.map(|tri| raster_ref::rasterize(target, tri, shader_of(tri), depth)).sum()
             }
         }
     }

@@ -20,7 +20,8 @@ pub struct PixelMut<'a> {
     pub depth: &'a mut f32,
 }
 
-/// Processes the fragment of `tri` at pixel `(x, y)`, whose edge values are `e`.
+/// Processes the fragment of `tri` at pixel `(x, y)`, whose edge values are `e`; returns
+/// whether the fragment shader ran.
 #[inline]
 pub fn shade<S: Shader>(
     shader: &S,
@@ -29,14 +30,14 @@ pub fn shade<S: Shader>(
     (x, y): (u32, u32),
     depth_mode: DepthMode,
     pixel: PixelMut<'_>,
-) {
+) -> bool {
     let b = tri.barycentrics(e);
     let depth = tri.depth_at(b);
     // Early depth test: shaders cannot write depth, so testing before shading gives the same
     // image as testing after, and hidden fragments are never shaded.
     let passes = depth < *pixel.depth; // false for NaN: such a fragment never passes
     if depth_mode.test_less && !passes {
-        return;
+        return false;
     }
     let varyings = S::Varyings::interpolate(&tri.varyings, tri.perspective_weights(b));
     let fragment = Fragment { x, y, depth, front_facing: tri.front_facing, varyings };
@@ -46,4 +47,5 @@ pub fn shade<S: Shader>(
             *pixel.depth = depth;
         }
     }
+    true
 }

@@ -52,7 +52,7 @@ pub mod transform;
 pub mod vertex;
 
 pub use camera::{Camera, CameraError};
-pub use draw::{Draw, Order, Pass, Pipeline, Rasterizer, TriangleRef, VertexBuffer};
+pub use draw::{Draw, Order, Pass, PassStats, Pipeline, Rasterizer, TriangleRef, VertexBuffer};
 pub use error::Error;
 pub use framebuffer::Framebuffer;
 pub use mesh::{Mesh, MeshError, NormalsMode};

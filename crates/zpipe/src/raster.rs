@@ -13,9 +13,16 @@ use crate::setup::TriangleSetup;
 use crate::shader::Shader;
 use crate::state::DepthMode;
 
-/// Rasterizes one triangle into the part of it that lies in `tile`.
-pub fn rasterize<S: Shader>(tile: &mut Tile<'_>, tri: &TriangleSetup<S::Varyings>, shader: &S, depth: DepthMode) {
-    let Some(rect) = tri.bbox.intersect(tile.rect) else { return };
+/// Rasterizes one triangle into the part of it that lies in `tile`; returns the number of
+/// fragments shaded.
+pub fn rasterize<S: Shader>(
+    tile: &mut Tile<'_>,
+    tri: &TriangleSetup<S::Varyings>,
+    shader: &S,
+    depth: DepthMode,
+) -> u64 {
+    let Some(rect) = tri.bbox.intersect(tile.rect) else { return 0 };
+    let mut shaded = 0;
     let [e0, e1, e2] = tri.edges;
     let (step_x, step_y) =
         ([e0.dx, e1.dx, e2.dx].map(|d| d * SUBPIXEL_ONE), [e0.dy, e1.dy, e2.dy].map(|d| d * SUBPIXEL_ONE));
@@ -28,10 +35,11 @@ pub fn rasterize<S: Shader>(tile: &mut Tile<'_>, tri: &TriangleSetup<S::Varyings
             if e0.covers(e[0]) && e1.covers(e[1]) && e2.covers(e[2]) {
                 let i = start + (x - rect.x0) as usize;
                 let pixel = PixelMut { color: &mut tile.color[i], depth: &mut tile.depth[i] };
-                fragment::shade(shader, tri, e, (x, y), depth, pixel);
+                shaded += u64::from(fragment::shade(shader, tri, e, (x, y), depth, pixel));
             }
             e = [e[0] + step_x[0], e[1] + step_x[1], e[2] + step_x[2]];
         }
         row = [row[0] + step_y[0], row[1] + step_y[1], row[2] + step_y[2]];
     }
+    shaded
 }

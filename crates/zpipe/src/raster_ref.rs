@@ -38,19 +38,23 @@ pub fn coverage<V>(tri: &TriangleSetup<V>, x: u32, y: u32) -> Option<[i64; 3]> {
     inside.then(|| [0, 1, 2].map(|i| orient2d(edge(i).0, edge(i).1, p)))
 }
 
-/// Rasterizes `tri` into the whole framebuffer, pixel by pixel.
+/// Rasterizes `tri` into the whole framebuffer, pixel by pixel; returns the number of
+/// fragments shaded.
 pub fn rasterize<S: Shader>(
     framebuffer: &mut Framebuffer,
     tri: &TriangleSetup<S::Varyings>,
     shader: &S,
     depth: DepthMode,
-) {
+) -> u64 {
+    let mut shaded = 0;
     for y in tri.bbox.y0..tri.bbox.y1 {
         for x in tri.bbox.x0..tri.bbox.x1 {
             if let Some(e) = coverage(tri, x, y) {
                 let (color, depth_value) = framebuffer.pixel_mut(x, y);
-                fragment::shade(shader, tri, e, (x, y), depth, PixelMut { color, depth: depth_value });
+                let pixel = PixelMut { color, depth: depth_value };
+                shaded += u64::from(fragment::shade(shader, tri, e, (x, y), depth, pixel));
             }
         }
     }
+    shaded
 }

@@ -6,7 +6,7 @@
 
 use glam::{DMat3, DMat4};
 
-use crate::draw::{Draw, Order, Pass, Pipeline, Rasterizer, TriangleRef, VertexBuffer};
+use crate::draw::{Draw, Order, Pass, PassStats, Pipeline, Rasterizer, TriangleRef, VertexBuffer};
 use crate::framebuffer::Framebuffer;
 use crate::mesh::{FlatVertex, MeshError};
 use crate::resolve::{self, Encoding};
@@ -23,6 +23,7 @@ pub struct SceneRenderer {
     encoding: Encoding,
     triangles: usize,
     frame: Box<dyn Frame>,
+    stats: PassStats,
 }
 
 impl std::fmt::Debug for SceneRenderer {
@@ -57,13 +58,20 @@ impl SceneRenderer {
             encoding: scene.render.output,
             triangles: scene.triangle_count(),
             frame: prepare(&Context::new(scene), rasterizer)?,
+            stats: PassStats::default(),
         })
     }
 
     /// Draws one frame: clear, then the whole pipeline for every object.
     pub fn render(&mut self) -> &Framebuffer {
-        self.frame.draw(&mut self.framebuffer, self.clear);
+        self.stats = self.frame.draw(&mut self.framebuffer, self.clear);
         &self.framebuffer
+    }
+
+    /// What the last frame did and where its time went.
+    #[must_use]
+    pub fn stats(&self) -> PassStats {
+        self.stats
     }
 
     /// The framebuffer as drawn by the last [`SceneRenderer::render`].
@@ -92,7 +100,7 @@ impl SceneRenderer {
 
 /// A prepared scene, with its shader type erased: one dynamic call per frame.
 trait Frame: Send + Sync {
-    fn draw(&mut self, target: &mut Framebuffer, clear: Clear);
+    fn draw(&mut self, target: &mut Framebuffer, clear: Clear) -> PassStats;
 }
 
 /// The objects of a scene, each with its shader and vertex buffer, and the pass state.
@@ -107,11 +115,11 @@ impl<S: Shader + Send> Frame for Prepared<S>
 where
     S::Vertex: Send + Sync,
 {
-    fn draw(&mut self, target: &mut Framebuffer, clear: Clear) {
+    fn draw(&mut self, target: &mut Framebuffer, clear: Clear) -> PassStats {
         let draws: Vec<Draw<'_, S>> = self.objects.iter().map(|(s, buffer)| Draw::new(s, buffer)).collect();
         let order = self.painter_order.as_deref().map_or(Order::Submission, Order::Explicit);
         let pass = Pass { draws: &draws, order, state: self.state, clear: Some(clear) };
-        self.pipeline.run(target, &pass).expect("the painter's order is built from these draws");
+        self.pipeline.run(target, &pass).expect("the painter's order is built from these draws")
     }
 }
 

@@ -1,0 +1,47 @@
+//! `zpipe render`: load, render (and time) frames, write the PNG, report.
+
+use std::time::Instant;
+
+use zpipe::{Rasterizer, SceneRenderer};
+
+use crate::args::RenderArgs;
+use crate::input;
+use crate::report::{FrameSample, Report};
+
+/// Renders what `args` describe; the error is the one line to print.
+pub fn run(args: &RenderArgs) -> Result<(), String> {
+    let threads = args.threads.map_or_else(rayon::current_num_threads, usize::from);
+    let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().map_err(|e| e.to_string())?;
+    let scene = input::scene(args).map_err(|e| e.to_string())?;
+    let rasterizer = if args.rasterizer == "reference" { Rasterizer::Reference } else { Rasterizer::Tiled };
+    let mut renderer = SceneRenderer::with_options(&scene, rasterizer, args.tile_size).map_err(|e| e.to_string())?;
+
+    // One warm-up frame when timing, so the numbers describe the steady state.
+    let warmup = u32::from(args.frames > 1 || args.json || args.stats);
+    let frames: Vec<FrameSample> = pool.install(|| {
+        for _ in 0..warmup {
+            renderer.render();
+        }
+        (0..args.frames)
+            .map(|_| {
+                let start = Instant::now();
+                renderer.render();
+                FrameSample { elapsed: start.elapsed(), stats: renderer.stats() }
+            })
+            .collect()
+    });
+
+    let mut rgb = Vec::new();
+    let start = Instant::now();
+    pool.install(|| renderer.to_rgb8(&mut rgb));
+    let resolve = start.elapsed();
+    let background = renderer.background_rgb8();
+    let covered = rgb.chunks_exact(3).filter(|p| *p != background).count();
+    let (width, height) = (scene.image.width, scene.image.height);
+    zpipe_io::image::write_png(&args.output, width, height, &rgb).map_err(|e| e.to_string())?;
+
+    let report =
+        Report { args, width, height, threads, triangles: renderer.triangle_count(), covered, frames, resolve };
+    report.print();
+    Ok(())
+}
