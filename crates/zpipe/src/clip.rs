@@ -1,8 +1,9 @@
 //! Stage 2a, clipping in homogeneous clip space (Sutherland–Hodgman).
 //!
-//! In: the three [`ClipVertex`]es of a triangle. Out: nothing (culled by a plane), the
-//! triangle unchanged (the common case), or a convex polygon of up to [`MAX_POLYGON`]
-//! vertices that the setup stage fans into triangles.
+//! In: the three [`ClipVertex`]es of a triangle. Out: its [`Classification`] by outcodes —
+//! outside a plane (dropped), inside all of them (the common case: drawn unchanged), or
+//! crossing — and for a crossing triangle the convex polygon of up to [`MAX_POLYGON`]
+//! vertices that is left of it, which the setup stage fans into triangles.
 //!
 //! Planes: near `z ≥ −w` and far `z ≤ w` exactly as OpenGL (no depth clamp), and, for `x`
 //! and `y`, a guard band [`GUARD_BAND_PX`] pixels beyond the viewport instead of the
@@ -55,15 +56,16 @@ impl ClipVolume {
     }
 }
 
-/// What clipping made of a triangle.
-#[derive(Clone, Copy, Debug)]
-pub enum Clipped<V> {
-    /// Entirely outside one plane: nothing to draw.
+/// Where a triangle lies relative to the clip volume.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Classification {
+    /// Entirely outside one plane, or not finite: nothing to draw.
     Outside,
-    /// Entirely inside every plane: draw it as it is.
+    /// Entirely inside every plane: draw it as it is (the common case, which costs only the
+    /// outcodes).
     Inside,
-    /// Crossing planes: draw this convex polygon instead.
-    Polygon(Polygon<V>),
+    /// Crossing the planes whose bits are set: [`clip_triangle`] it.
+    Crossing(u8),
 }
 
 /// A convex polygon in clip space, vertices in the triangle's winding order.
@@ -89,30 +91,34 @@ impl<V: Varyings> Polygon<V> {
     }
 }
 
-/// Clips one triangle against the clip volume. A triangle with a NaN or infinite coordinate
-/// has no meaningful inside and is dropped.
+/// Classifies a triangle by its vertices' outcodes. A triangle with a NaN or infinite
+/// coordinate has no meaningful inside and counts as outside.
 #[must_use]
-pub fn clip_triangle<V: Varyings>(volume: &ClipVolume, tri: &[ClipVertex<V>; 3]) -> Clipped<V> {
+pub fn classify<V>(volume: &ClipVolume, tri: &[ClipVertex<V>; 3]) -> Classification {
     if !tri.iter().all(|v| v.position.is_finite()) {
-        return Clipped::Outside;
+        return Classification::Outside;
     }
-    let codes = tri.map(|v| volume.outcode(v.position));
-    if codes[0] & codes[1] & codes[2] != 0 {
-        return Clipped::Outside;
+    let codes = [0, 1, 2].map(|i| volume.outcode(tri[i].position));
+    match (codes[0] & codes[1] & codes[2], codes[0] | codes[1] | codes[2]) {
+        (0, 0) => Classification::Inside,
+        (0, crossed) => Classification::Crossing(crossed),
+        _ => Classification::Outside,
     }
-    let crossed = codes[0] | codes[1] | codes[2];
-    if crossed == 0 {
-        return Clipped::Inside;
-    }
+}
+
+/// Clips a triangle against the planes in `crossed` (from [`classify`]); `None` when nothing
+/// is left.
+#[must_use]
+pub fn clip_triangle<V: Varyings>(volume: &ClipVolume, tri: &[ClipVertex<V>; 3], crossed: u8) -> Option<Polygon<V>> {
     let mut poly = Polygon { vertices: [tri[0]; MAX_POLYGON], len: 3 };
     poly.vertices[..3].copy_from_slice(tri);
     for plane in (0..PLANES).filter(|p| crossed & (1 << p) != 0) {
         poly = clip_polygon(volume, &poly, plane);
         if poly.len < 3 {
-            return Clipped::Outside;
+            return None;
         }
     }
-    Clipped::Polygon(poly)
+    Some(poly)
 }
 
 /// One Sutherland–Hodgman pass: the part of `poly` inside `plane`.
@@ -164,16 +170,19 @@ mod tests {
     fn triangles_inside_are_untouched_and_outside_are_dropped() {
         let volume = ClipVolume::new(100, 100);
         let inside = [vertex(0.0, 0.0, 0.0, 1.0), vertex(1.0, 0.0, 0.0, 1.0), vertex(0.0, 1.0, 0.0, 1.0)];
-        assert!(matches!(clip_triangle(&volume, &inside), Clipped::Inside));
+        assert_eq!(classify(&volume, &inside), Classification::Inside);
         let behind = [vertex(0.0, 0.0, -2.0, 1.0), vertex(1.0, 0.0, -2.0, 1.0), vertex(0.0, 1.0, -3.0, 1.0)];
-        assert!(matches!(clip_triangle(&volume, &behind), Clipped::Outside));
+        assert_eq!(classify(&volume, &behind), Classification::Outside);
+        let nan = [vertex(0.0, 0.0, 0.0, 1.0), vertex(f32::NAN, 0.0, 0.0, 1.0), vertex(0.0, 1.0, 0.0, 1.0)];
+        assert_eq!(classify(&volume, &nan), Classification::Outside);
     }
 
     #[test]
     fn the_near_plane_cuts_a_crossing_triangle_into_a_quad() {
         let volume = ClipVolume::new(100, 100);
         let tri = [vertex(0.0, 0.0, -3.0, 1.0), vertex(1.0, 0.0, 0.0, 1.0), vertex(0.0, 1.0, 0.0, 1.0)];
-        let Clipped::Polygon(poly) = clip_triangle(&volume, &tri) else { panic!("expected a polygon") };
+        assert_eq!(classify(&volume, &tri), Classification::Crossing(0b1), "only the near plane");
+        let poly = clip_triangle(&volume, &tri, 0b1).expect("a polygon");
         assert_eq!(poly.vertices().len(), 4);
         for v in poly.vertices() {
             assert!(v.position.z >= -v.position.w - 1e-6);
@@ -187,9 +196,10 @@ mod tests {
         let (a, b) = (vertex(0.3, 0.1, -5.0, 1.0), vertex(0.2, 0.7, 0.5, 1.0));
         let left = [a, b, vertex(-0.5, 0.0, 0.0, 1.0)];
         let right = [b, a, vertex(0.9, 0.2, 0.0, 1.0)];
-        let points = |tri| match clip_triangle(&volume, &tri) {
-            Clipped::Polygon(p) => p.vertices().iter().map(|v| v.position).collect::<Vec<_>>(),
-            _ => panic!("expected a polygon"),
+        let points = |tri| {
+            let Classification::Crossing(planes) = classify(&volume, &tri) else { panic!("expected a crossing") };
+            let polygon = clip_triangle(&volume, &tri, planes).expect("a polygon");
+            polygon.vertices().iter().map(|v| v.position).collect::<Vec<_>>()
         };
         let (l, r) = (points(left), points(right));
         let on_plane = |ps: &[Vec4]| ps.iter().copied().filter(|p| (p.z + p.w).abs() < 1e-6).collect::<Vec<_>>();

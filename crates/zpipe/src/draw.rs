@@ -18,7 +18,7 @@ use rayon::prelude::*;
 
 use crate::Error;
 use crate::bin::{Bins, TileGrid};
-use crate::clip::{ClipVolume, Clipped, clip_triangle};
+use crate::clip::{Classification, ClipVolume, classify, clip_triangle};
 use crate::framebuffer::{Framebuffer, PixelRect};
 use crate::setup::{TriangleSetup, setup_polygon};
 use crate::shader::{ClipVertex, Shader, Varyings};
@@ -346,9 +346,13 @@ fn process_triangle<V: Varyings>(
     draw: u32,
     out: &mut Vec<TriangleSetup<V>>,
 ) {
-    match clip_triangle(volume, &tri) {
-        Clipped::Outside => {}
-        Clipped::Inside => setup_polygon(&tri, viewport, cull, draw, out),
-        Clipped::Polygon(polygon) => setup_polygon(polygon.vertices(), viewport, cull, draw, out),
+    match classify(volume, &tri) {
+        Classification::Outside => {}
+        Classification::Inside => setup_polygon(&tri, viewport, cull, draw, out),
+        Classification::Crossing(planes) => {
+            if let Some(polygon) = clip_triangle(volume, &tri, planes) {
+                setup_polygon(polygon.vertices(), viewport, cull, draw, out);
+            }
+        }
     }
 }

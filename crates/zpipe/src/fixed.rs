@@ -39,14 +39,19 @@ pub const GUARD_BAND_PX: f32 = 8192.0;
 /// rounding error of clipping in `f32`.
 pub const MAX_COORD_PX: i64 = 1 << 15;
 
-/// Snaps a window coordinate in pixels to sub-pixel fixed point (round to nearest).
+/// `1.5 · 2^52`: added to an `f64` of magnitude below `2^51`, it leaves no fraction bits, so
+/// the addition itself rounds to the nearest integer (ties to even, as the hardware rounds).
+const ROUND_MAGIC: f64 = 6_755_399_441_055_744.0;
+
+/// Snaps a window coordinate in pixels to sub-pixel fixed point: round to nearest, ties to
+/// even (without the library call `f32::round` costs on baseline x86-64).
 ///
 /// The caller guarantees `|v| < MAX_COORD_PX`; `debug_assert!` checks it.
 #[inline]
 #[must_use]
 pub fn snap(v: f32) -> i64 {
     debug_assert!(v.abs() < MAX_COORD_PX as f32, "coordinate {v} outside the guard band");
-    (v * SUBPIXEL_ONE as f32).round() as i64
+    ((f64::from(v) * SUBPIXEL_ONE as f64 + ROUND_MAGIC) - ROUND_MAGIC) as i64
 }
 
 /// The sub-pixel coordinate of the centre of pixel `p`.
@@ -82,6 +87,10 @@ mod tests {
         assert_eq!(snap(-0.5), -128);
         assert_eq!(snap(2.0 + 1.0 / 512.0 + 1e-4), 513);
         assert_eq!(snap(-3.25), -832);
+        assert_eq!(snap(1.5 / 256.0), 2, "ties go to even");
+        assert_eq!(snap(2.5 / 256.0), 2, "ties go to even");
+        assert_eq!(snap(0.499_999_97 / 256.0), 0, "just below a tie rounds down");
+        assert_eq!(snap(-24_575.75), -6_291_392, "the far end of the guard band is exact");
     }
 
     #[test]

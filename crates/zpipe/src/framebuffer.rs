@@ -169,14 +169,16 @@ impl Framebuffer {
         let (size, tiles_x) = (self.tile_size, self.tiles_x);
         let image = self.rect();
         let block = (size * size) as usize;
-        self.color.par_chunks_mut(block).zip(self.depth.par_chunks_mut(block)).enumerate().map(
-            move |(index, (color, depth))| {
-                let (tx, ty) = (index as u32 % tiles_x, index as u32 / tiles_x);
-                let full = PixelRect { x0: tx * size, y0: ty * size, x1: (tx + 1) * size, y1: (ty + 1) * size };
-                let rect = full.intersect(image).expect("every tile overlaps the image");
-                Tile { index, rect, size, color, depth }
-            },
-        )
+        let tiles = self.color.par_chunks_mut(block).zip(self.depth.par_chunks_mut(block)).enumerate();
+        tiles.map(move |(index, (color, depth))| Tile { index, rect: tile_rect(index, size, tiles_x, image), size, color, depth })
+    }
+
+    /// The colours of tile `index` (`tile_size²`, row-major inside the tile) and the pixels of
+    /// the image it holds.
+    #[must_use]
+    pub fn tile_colors(&self, index: usize) -> (PixelRect, &[Vec3]) {
+        let block = (self.tile_size * self.tile_size) as usize;
+        (tile_rect(index, self.tile_size, self.tiles_x, self.rect()), &self.color[index * block..][..block])
     }
 
     /// The colour of pixel `(x, y)`.
@@ -209,6 +211,13 @@ impl Framebuffer {
         let tile = (y / s * self.tiles_x + x / s) as usize;
         tile * (s * s) as usize + ((y % s) * s + x % s) as usize
     }
+}
+
+/// The pixels of `image` that tile `index` holds.
+fn tile_rect(index: usize, size: u32, tiles_x: u32, image: PixelRect) -> PixelRect {
+    let (tx, ty) = (index as u32 % tiles_x, index as u32 / tiles_x);
+    let full = PixelRect { x0: tx * size, y0: ty * size, x1: (tx + 1) * size, y1: (ty + 1) * size };
+    full.intersect(image).expect("every tile overlaps the image")
 }
 
 #[cfg(test)]

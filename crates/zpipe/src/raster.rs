@@ -23,11 +23,12 @@ pub fn rasterize<S: Shader>(
 ) -> u64 {
     let Some(rect) = tri.bbox.intersect(tile.rect) else { return 0 };
     let mut shaded = 0;
-    let [e0, e1, e2] = tri.edges;
+    let edges = tri.edges();
+    let [e0, e1, e2] = edges;
     let (step_x, step_y) =
         ([e0.dx, e1.dx, e2.dx].map(|d| d * SUBPIXEL_ONE), [e0.dy, e1.dy, e2.dy].map(|d| d * SUBPIXEL_ONE));
     let (cx, cy) = (pixel_centre(i64::from(rect.x0)), pixel_centre(i64::from(rect.y0)));
-    let mut row = tri.edges.map(|e| e.at(cx, cy));
+    let mut row = edges.map(|e| e.at(cx, cy));
     for y in rect.y0..rect.y1 {
         let mut e = row;
         let start = tile.offset(rect.x0, y);

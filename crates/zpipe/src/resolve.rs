@@ -57,12 +57,23 @@ pub fn encode(color: Vec3, encoding: Encoding) -> [u8; 3] {
 }
 
 /// The whole image as row-major RGB8 (row 0 at the top), into `out` (allocation reused).
+///
+/// Works band by band (a row of tiles): each band of the output is one contiguous slice, so
+/// bands convert in parallel while each tile is read in the order it is stored.
 pub fn to_rgb8(framebuffer: &Framebuffer, encoding: Encoding, out: &mut Vec<u8>) {
     let (width, height) = (framebuffer.width() as usize, framebuffer.height() as usize);
+    let (size, tiles_x) = (framebuffer.tile_size() as usize, framebuffer.tiles_x() as usize);
     out.resize(width * height * 3, 0);
-    out.par_chunks_mut(width * 3).enumerate().for_each(|(y, row)| {
-        for (x, px) in row.chunks_exact_mut(3).enumerate() {
-            px.copy_from_slice(&encode(framebuffer.color(x as u32, y as u32), encoding));
+    out.par_chunks_mut(width * 3 * size).enumerate().for_each(|(band, rows)| {
+        for tile in band * tiles_x..(band + 1) * tiles_x {
+            let (rect, colors) = framebuffer.tile_colors(tile);
+            let (x0, w) = (rect.x0 as usize, (rect.x1 - rect.x0) as usize);
+            for (ty, src) in colors.chunks_exact(size).take((rect.y1 - rect.y0) as usize).enumerate() {
+                let dst = &mut rows[(ty * width + x0) * 3..][..w * 3];
+                for (px, &c) in dst.chunks_exact_mut(3).zip(&src[..w]) {
+                    px.copy_from_slice(&encode(c, encoding));
+                }
+            }
         }
     });
 }

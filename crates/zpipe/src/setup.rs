@@ -69,14 +69,12 @@ impl Edge {
 
 /// Everything the rasterizer and fragment stage need to know about one triangle.
 ///
-/// Edge `i` is the edge opposite vertex `i`, so `E_i / area` is vertex `i`'s screen-space
-/// barycentric coordinate.
+/// Edge `i` ([`TriangleSetup::edges`]) is the edge opposite vertex `i`, so `E_i / area` is
+/// vertex `i`'s screen-space barycentric coordinate.
 #[derive(Clone, Copy, Debug)]
 pub struct TriangleSetup<V> {
     /// The snapped vertices, in positive (clockwise-as-displayed) order.
     pub vertices: [FixedPoint; 3],
-    /// The three edge functions.
-    pub edges: [Edge; 3],
     /// The pixels whose centres can be covered, clamped to the viewport; never empty.
     pub bbox: PixelRect,
     /// `1 / (2 · area)` in sub-pixel² units, to turn edge values into barycentrics.
@@ -94,6 +92,16 @@ pub struct TriangleSetup<V> {
 }
 
 impl<V: Varyings> TriangleSetup<V> {
+    /// The three edge functions, edge `i` opposite vertex `i`. They are derived when needed
+    /// rather than stored: a few integer operations are cheaper than carrying 96 more bytes
+    /// per triangle through binning.
+    #[inline]
+    #[must_use]
+    pub fn edges(&self) -> [Edge; 3] {
+        let v = &self.vertices;
+        [Edge::new(v[1], v[2]), Edge::new(v[2], v[0]), Edge::new(v[0], v[1])]
+    }
+
     /// Screen-space barycentric coordinates from the three edge-function values.
     #[inline]
     #[must_use]
@@ -181,6 +189,19 @@ pub fn setup_polygon<V: Varyings>(
 ) {
     debug_assert!((3..=MAX_POLYGON).contains(&polygon.len()));
     debug_assert_eq!((viewport.x0, viewport.y0), (0, 0));
+    // The unclipped triangle is by far the common case: no polygon-sized buffer for it.
+    if let [a, b, c] = polygon {
+        let (Some(a), Some(b), Some(c)) = (to_window(a, viewport), to_window(b, viewport), to_window(c, viewport))
+        else {
+            return;
+        };
+        let tri = [a, b, c];
+        let area = orient2d(tri[0].position, tri[1].position, tri[2].position);
+        if let Some(front_facing) = facing(area, cull) {
+            out.extend(setup_triangle(tri, front_facing, viewport, draw));
+        }
+        return;
+    }
     let Some(first) = to_window(&polygon[0], viewport) else { return };
     let mut window = [first; MAX_POLYGON];
     for (w, v) in window.iter_mut().zip(polygon).skip(1) {
@@ -190,11 +211,16 @@ pub fn setup_polygon<V: Varyings>(
     let window = &window[..polygon.len()];
     let fan = || (1..window.len() - 1).map(|i| [window[0], window[i], window[i + 1]]);
     let area: i64 = fan().map(|[a, b, c]| orient2d(a.position, b.position, c.position)).sum();
-    let front_facing = area < 0;
-    if area == 0 || !cull.keeps(front_facing) {
-        return;
+    if let Some(front_facing) = facing(area, cull) {
+        out.extend(fan().filter_map(|tri| setup_triangle(tri, front_facing, viewport, draw)));
     }
-    out.extend(fan().filter_map(|tri| setup_triangle(tri, front_facing, viewport, draw)));
+}
+
+/// The facing of a primitive with snapped signed `area` (negative: counter-clockwise in
+/// window space, front-facing), or `None` if it has no area or is culled.
+fn facing(area: i64, cull: CullMode) -> Option<bool> {
+    let front_facing = area < 0;
+    (area != 0 && cull.keeps(front_facing)).then_some(front_facing)
 }
 
 /// Sets up one triangle of a primitive that faces `front_facing`; `None` if its own snapped
@@ -215,7 +241,6 @@ fn setup_triangle<V: Varyings>(
     }
     Some(TriangleSetup {
         vertices,
-        edges: [0, 1, 2].map(|i| Edge::new(vertices[(i + 1) % 3], vertices[(i + 2) % 3])),
         bbox: pixel_bounds(&vertices, viewport)?,
         inv_area: 1.0 / area as f32,
         depth: tri.map(|v| v.depth),
@@ -267,7 +292,7 @@ mod tests {
     fn edge_functions_are_positive_inside_and_match_orient2d() {
         let tri = [clip(-0.9, -0.8), clip(0.7, -0.2), clip(-0.1, 0.9)];
         let s = setup_one(tri, CullMode::None).unwrap();
-        for (i, e) in s.edges.iter().enumerate() {
+        for (i, e) in s.edges().iter().enumerate() {
             let (a, b) = (s.vertices[(i + 1) % 3], s.vertices[(i + 2) % 3]);
             assert!(e.at(s.vertices[i][0], s.vertices[i][1]) > 0);
             for p in [[0, 0], [1000, -77], [pixel_centre(3), pixel_centre(5)]] {
@@ -281,7 +306,7 @@ mod tests {
         let tri = [clip(-0.9, -0.8), clip(0.7, -0.2), clip(-0.1, 0.9)];
         let s = setup_one(tri, CullMode::None).unwrap();
         for (i, v) in s.vertices.iter().enumerate() {
-            let b = s.barycentrics(s.edges.map(|e| e.at(v[0], v[1])));
+            let b = s.barycentrics(s.edges().map(|e| e.at(v[0], v[1])));
             for (j, bj) in b.iter().enumerate() {
                 assert!((bj - f32::from(u8::from(i == j))).abs() < 1e-6, "{b:?}");
             }

@@ -11,7 +11,7 @@ use common::{
 use glam::{DMat3, DVec2, DVec3, DVec4, Vec4};
 use proptest::prelude::*;
 use proptest::{array, sample};
-use zpipe::clip::{ClipVolume, Clipped, clip_triangle};
+use zpipe::clip::{self, Classification, ClipVolume, clip_triangle};
 use zpipe::fixed::{MAX_COORD_PX, SUBPIXEL_BITS};
 use zpipe::framebuffer::PixelRect;
 use zpipe::setup::{TriangleSetup, setup_polygon};
@@ -420,10 +420,15 @@ fn set_up_triangles(triangle: &ClipTriangle, (width, height): (u32, u32)) -> Vec
     let vertices = triangle.map(|position| ClipVertex { position, varyings: () });
     let viewport = PixelRect { x0: 0, y0: 0, x1: width, y1: height };
     let mut out = Vec::new();
-    match clip_triangle(&ClipVolume::new(width, height), &vertices) {
-        Clipped::Outside => {}
-        Clipped::Inside => setup_polygon(&vertices, viewport, CullMode::None, 0, &mut out),
-        Clipped::Polygon(polygon) => setup_polygon(polygon.vertices(), viewport, CullMode::None, 0, &mut out),
+    let volume = ClipVolume::new(width, height);
+    match clip::classify(&volume, &vertices) {
+        Classification::Outside => {}
+        Classification::Inside => setup_polygon(&vertices, viewport, CullMode::None, 0, &mut out),
+        Classification::Crossing(planes) => {
+            if let Some(polygon) = clip_triangle(&volume, &vertices, planes) {
+                setup_polygon(polygon.vertices(), viewport, CullMode::None, 0, &mut out);
+            }
+        }
     }
     out
 }
