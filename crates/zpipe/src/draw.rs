@@ -19,11 +19,11 @@ use rayon::prelude::*;
 use crate::Error;
 use crate::bin::{Bins, TileGrid};
 use crate::clip::{Classification, ClipVolume, classify, clip_triangle};
-use crate::framebuffer::{Framebuffer, PixelRect};
+use crate::framebuffer::{Framebuffer, PixelMut, PixelRect, Tile};
 use crate::setup::{TriangleSetup, setup_polygon};
 use crate::shader::{ClipVertex, Shader, Varyings};
-use crate::state::{Clear, CullMode, RasterState};
-use crate::{raster, raster_ref, vertex};
+use crate::state::{Clear, CullMode, DepthMode, RasterState};
+use crate::{fragment, raster, raster_ref, vertex};
 
 /// Triangles per unit of parallel triangle processing.
 const TRIANGLES_PER_CHUNK: usize = 2048;
@@ -312,28 +312,85 @@ impl<V: Varyings> Pipeline<V> {
     fn rasterize<S: Shader<Varyings = V>>(&self, target: &mut Framebuffer, pass: &Pass<'_, S>) -> u64 {
         let chunks = &self.chunks[..self.active_chunks];
         let depth = pass.state.depth;
-        let shader_of = |tri: &TriangleSetup<V>| pass.draws[tri.draw as usize].shader;
+        let shader = |draw: u32| pass.draws[draw as usize].shader;
+        let triangle = |id: u32| &chunks[(id >> ID_INDEX_BITS) as usize].triangles[(id & ID_INDEX_MASK) as usize];
+        let background = pass.clear.map(|c| c.color);
         match self.rasterizer {
             Rasterizer::Tiled => target
                 .tiles_mut()
                 .map(|mut tile| {
-                    if let Some(clear) = pass.clear {
-                        tile.clear(clear);
-                    }
+                    prepare_tile::<S>(&mut tile, pass.clear);
                     let index = tile.index;
-                    let binned =
-                        chunks.iter().flat_map(|c| c.bins.tile(index).iter().map(|&t| &c.triangles[t as usize]));
-                    binned.map(|tri| raster::rasterize(&mut tile, tri, shader_of(tri), depth)).sum::<u64>()
+                    let mut shaded = 0;
+                    for (c, chunk) in chunks.iter().enumerate() {
+                        for &t in chunk.bins.tile(index) {
+                            let (tri, id) = (&chunk.triangles[t as usize], triangle_id(c, t as usize));
+                            let rect = tile.rect;
+                            raster::rasterize(tri, rect, |x, y, e| {
+                                shaded += fragment_op(shader(tri.draw), tri, e, (x, y), id, depth, tile.pixel_mut(x, y));
+                            });
+                        }
+                    }
+                    if S::DISCARDS { shaded } else { fragment::shade_tile(&mut tile, triangle, shader, background) }
                 })
                 .sum(),
             Rasterizer::Reference => {
-                if let Some(clear) = pass.clear {
-                    target.clear(clear);
+                target.tiles_mut().for_each(|mut tile| prepare_tile::<S>(&mut tile, pass.clear));
+                let mut shaded = 0;
+                for (c, chunk) in chunks.iter().enumerate() {
+                    for (t, tri) in chunk.triangles.iter().enumerate() {
+                        raster_ref::rasterize(tri, |x, y, e| {
+                            let pixel = target.pixel_mut(x, y);
+                            shaded += fragment_op(shader(tri.draw), tri, e, (x, y), triangle_id(c, t), depth, pixel);
+                        });
+                    }
                 }
-                let all = chunks.iter().flat_map(|c| &c.triangles);
-                all.map(|tri| raster_ref::rasterize(target, tri, shader_of(tri), depth)).sum()
+                if S::DISCARDS {
+                    return shaded;
+                }
+                target.tiles_mut().map(|mut tile| fragment::shade_tile(&mut tile, triangle, shader, background)).sum()
             }
         }
+    }
+}
+
+/// Bits of a triangle id that index into its chunk; the rest number the chunk.
+const ID_INDEX_BITS: u32 = 16;
+const ID_INDEX_MASK: u32 = (1 << ID_INDEX_BITS) - 1;
+
+/// The visibility id of triangle `index` of chunk `chunk`. A chunk of [`TRIANGLES_PER_CHUNK`]
+/// triangles sets up at most `(MAX_POLYGON − 2)` times as many, well below `2^16`.
+fn triangle_id(chunk: usize, index: usize) -> u32 {
+    debug_assert!(index <= ID_INDEX_MASK as usize && chunk < (1 << (32 - ID_INDEX_BITS)));
+    ((chunk as u32) << ID_INDEX_BITS) | index as u32
+}
+
+/// A tile before its triangles: the clear, and no visibility from an earlier pass.
+fn prepare_tile<S: Shader>(tile: &mut Tile<'_>, clear: Option<Clear>) {
+    match clear {
+        // Deferred shading writes every pixel's colour, so only depth needs clearing.
+        Some(clear) if S::DISCARDS => tile.clear(clear),
+        clear => tile.clear_visibility(clear.map(|c| c.depth)),
+    }
+}
+
+/// What a covered pixel does: shade now (shaders that may discard) or record visibility;
+/// returns the number of fragments shaded.
+#[inline]
+fn fragment_op<S: Shader>(
+    shader: &S,
+    tri: &TriangleSetup<S::Varyings>,
+    e: [i64; 3],
+    xy: (u32, u32),
+    id: u32,
+    depth: DepthMode,
+    pixel: PixelMut<'_>,
+) -> u64 {
+    if S::DISCARDS {
+        u64::from(fragment::shade_forward(shader, tri, e, xy, depth, pixel))
+    } else {
+        fragment::resolve_visibility(tri, e, id, depth, pixel);
+        0
     }
 }
 

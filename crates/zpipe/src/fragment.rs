@@ -1,51 +1,128 @@
 //! Stage 5, fragment processing: depth test, fragment shader, framebuffer write.
 //!
-//! In: one covered pixel (its three edge-function values) of a set-up triangle, and that
-//! pixel's colour and depth. Out: the pixel updated, or left alone when the fragment is
-//! hidden or discarded. Both rasterizers call this one function, so they can differ only in
+//! In: covered pixels (their edge values) of set-up triangles. Out: the framebuffer's depth,
+//! visibility and colour. Both rasterizers feed these functions, so they can differ only in
 //! coverage — which the tests compare bit for bit.
+//!
+//! Shaders that never discard ([`Shader::DISCARDS`] is false, as for every built-in one) are
+//! shaded *deferred*: rasterization only tests depth and records which triangle each pixel
+//! shows ([`resolve_visibility`]); then [`shade_tile`] shades every visible pixel once, in
+//! SIMD batches. That gives the same image as shading each fragment as it passes the depth
+//! test — the fragment that passes last is the one the pixel shows — for fewer shader calls.
+//! Shaders that may discard are shaded as their fragments arrive ([`shade_forward`]), since a
+//! discarded fragment must not write depth.
 
 use glam::Vec3;
 
+use crate::fixed::pixel_centre;
+use crate::framebuffer::{NO_TRIANGLE, PixelMut, Tile};
 use crate::setup::TriangleSetup;
 use crate::shader::{Fragment, Shader, Varyings};
+use crate::shading::real::LANES;
 use crate::state::DepthMode;
 
-/// One pixel's colour and depth, borrowed from the framebuffer.
-#[derive(Debug)]
-pub struct PixelMut<'a> {
-    /// Linear RGB colour.
-    pub color: &'a mut Vec3,
-    /// Window depth.
-    pub depth: &'a mut f32,
+/// The fragment of `tri` at pixel `(x, y)`, whose edge values are `e`, and its depth.
+#[inline]
+fn fragment_at<V: Varyings>(tri: &TriangleSetup<V>, e: [i64; 3], (x, y): (u32, u32)) -> Fragment<V> {
+    let b = tri.barycentrics(e);
+    let varyings = V::interpolate(&tri.varyings, tri.perspective_weights(b));
+    Fragment { x, y, depth: tri.depth_at(b), front_facing: tri.front_facing, varyings }
 }
 
-/// Processes the fragment of `tri` at pixel `(x, y)`, whose edge values are `e`; returns
-/// whether the fragment shader ran.
+/// The depth test: whether a fragment at `depth` is kept over `stored` (NaN never is).
 #[inline]
-pub fn shade<S: Shader>(
+fn passes(depth_mode: DepthMode, depth: f32, stored: f32) -> bool {
+    !depth_mode.test_less || depth < stored
+}
+
+/// Visibility pass: if the fragment of `tri` with edge values `e` passes the depth test,
+/// write its depth and record `id` as the triangle the pixel shows.
+#[inline]
+pub fn resolve_visibility<V: Varyings>(tri: &TriangleSetup<V>, e: [i64; 3], id: u32, depth_mode: DepthMode, pixel: PixelMut<'_>) {
+    let depth = tri.depth_at(tri.barycentrics(e));
+    if passes(depth_mode, depth, *pixel.depth) {
+        *pixel.visibility = id;
+        if depth_mode.write {
+            *pixel.depth = depth;
+        }
+    }
+}
+
+/// Forward shading: the fragment of `tri` at `(x, y)` is depth-tested (early: shaders cannot
+/// write depth) and shaded now; returns whether the shader ran.
+#[inline]
+pub fn shade_forward<S: Shader>(
     shader: &S,
     tri: &TriangleSetup<S::Varyings>,
     e: [i64; 3],
-    (x, y): (u32, u32),
+    xy: (u32, u32),
     depth_mode: DepthMode,
     pixel: PixelMut<'_>,
 ) -> bool {
-    let b = tri.barycentrics(e);
-    let depth = tri.depth_at(b);
-    // Early depth test: shaders cannot write depth, so testing before shading gives the same
-    // image as testing after, and hidden fragments are never shaded.
-    let passes = depth < *pixel.depth; // false for NaN: such a fragment never passes
-    if depth_mode.test_less && !passes {
+    let depth = tri.depth_at(tri.barycentrics(e));
+    if !passes(depth_mode, depth, *pixel.depth) {
         return false;
     }
-    let varyings = S::Varyings::interpolate(&tri.varyings, tri.perspective_weights(b));
-    let fragment = Fragment { x, y, depth, front_facing: tri.front_facing, varyings };
-    if let Some(color) = shader.fragment(&fragment) {
+    if let Some(color) = shader.fragment(&fragment_at(tri, e, xy)) {
         *pixel.color = color;
         if depth_mode.write {
             *pixel.depth = depth;
         }
     }
     true
+}
+
+/// Fragments waiting to be shaded together: same draw, up to [`LANES`] of them.
+struct Batch<V> {
+    draw: u32,
+    fragments: [Fragment<V>; LANES],
+    offsets: [usize; LANES],
+    len: usize,
+}
+
+/// Deferred shading of one tile: every pixel that shows a triangle gets the colour of that
+/// triangle's fragment there; every other pixel gets `background`, or keeps its colour when
+/// there is none. `triangle` finds a triangle by its visibility id and `shader` a draw's
+/// shader. Returns the number of fragments shaded.
+pub fn shade_tile<'t, S: Shader + 't>(
+    tile: &mut Tile<'_>,
+    triangle: impl Fn(u32) -> &'t TriangleSetup<S::Varyings>,
+    shader: impl Fn(u32) -> &'t S,
+    background: Option<Vec3>,
+) -> u64 {
+    let mut batch: Option<Batch<S::Varyings>> = None;
+    let mut shaded = 0;
+    let mut colors = [Vec3::ZERO; LANES];
+    let mut flush = |batch: &mut Batch<S::Varyings>, color: &mut [Vec3]| {
+        shader(batch.draw).fragments(&batch.fragments[..batch.len], &mut colors[..batch.len]);
+        batch.offsets[..batch.len].iter().zip(&colors).for_each(|(&i, &c)| color[i] = c);
+        shaded += batch.len as u64;
+        batch.len = 0;
+    };
+    for y in tile.rect.y0..tile.rect.y1 {
+        for x in tile.rect.x0..tile.rect.x1 {
+            let offset = tile.offset(x, y);
+            let id = tile.visibility[offset];
+            if id == NO_TRIANGLE {
+                if let Some(background) = background {
+                    tile.color[offset] = background;
+                }
+                continue;
+            }
+            let tri = triangle(id);
+            let e = tri.edges().map(|edge| edge.at(pixel_centre(i64::from(x)), pixel_centre(i64::from(y))));
+            let fragment = fragment_at(tri, e, (x, y));
+            let b = batch.get_or_insert_with(|| Batch { draw: tri.draw, fragments: [fragment; LANES], offsets: [0; LANES], len: 0 });
+            if b.draw != tri.draw || b.len == LANES {
+                flush(b, tile.color);
+                b.draw = tri.draw;
+            }
+            (b.fragments[b.len], b.offsets[b.len]) = (fragment, offset);
+            b.len += 1;
+        }
+    }
+    if let Some(b) = batch.as_mut().filter(|b| b.len > 0) {
+        flush(b, tile.color);
+    }
+    shaded
 }

@@ -1,6 +1,9 @@
-//! The framebuffer: colour and depth, stored tile by tile.
+//! The framebuffer: colour, depth and visibility, stored tile by tile.
 //!
-//! Each tile of `tile_size × tile_size` pixels is one contiguous block of both buffers, so
+//! Visibility is the id of the triangle that covers each pixel (written by the raster stage,
+//! read by deferred fragment shading); [`NO_TRIANGLE`] where none does.
+//!
+//! Each tile of `tile_size × tile_size` pixels is one contiguous block of every buffer, so
 //! the raster stage hands every worker thread a disjoint `&mut` tile ([`Framebuffer::tiles_mut`])
 //! that stays in its cache, and no two threads ever share a pixel. Tiles on the right and
 //! bottom border are padded to full size; their padding is never covered, because triangle
@@ -43,7 +46,10 @@ impl PixelRect {
     }
 }
 
-/// Colour (linear RGB, `f32`) and window depth for every pixel of an image.
+/// The visibility of a pixel that no triangle of the current pass covers.
+pub const NO_TRIANGLE: u32 = u32::MAX;
+
+/// Colour (linear RGB, `f32`), window depth and visibility for every pixel of an image.
 #[derive(Clone, Debug)]
 pub struct Framebuffer {
     width: u32,
@@ -52,6 +58,18 @@ pub struct Framebuffer {
     tiles_x: u32,
     color: Vec<Vec3>,
     depth: Vec<f32>,
+    visibility: Vec<u32>,
+}
+
+/// One pixel, borrowed for writing.
+#[derive(Debug)]
+pub struct PixelMut<'a> {
+    /// Linear RGB colour.
+    pub color: &'a mut Vec3,
+    /// Window depth.
+    pub depth: &'a mut f32,
+    /// The id of the triangle that covers it, or [`NO_TRIANGLE`].
+    pub visibility: &'a mut u32,
 }
 
 /// One tile of a framebuffer, borrowed mutably: the unit of parallel work.
@@ -67,6 +85,8 @@ pub struct Tile<'a> {
     pub color: &'a mut [Vec3],
     /// Depth, `size × size`, row-major inside the tile.
     pub depth: &'a mut [f32],
+    /// Visibility, `size × size`, row-major inside the tile.
+    pub visibility: &'a mut [u32],
 }
 
 impl Tile<'_> {
@@ -78,10 +98,26 @@ impl Tile<'_> {
         ((y - self.rect.y0) * self.size + (x - self.rect.x0)) as usize
     }
 
-    /// Writes the clear values into every pixel of the tile.
+    /// Pixel `(x, y)`, which must lie in [`Tile::rect`].
+    #[inline]
+    pub fn pixel_mut(&mut self, x: u32, y: u32) -> PixelMut<'_> {
+        let i = self.offset(x, y);
+        PixelMut { color: &mut self.color[i], depth: &mut self.depth[i], visibility: &mut self.visibility[i] }
+    }
+
+    /// Writes the clear values into every pixel of the tile, and forgets its visibility.
     pub fn clear(&mut self, clear: Clear) {
         self.color.fill(clear.color);
-        self.depth.fill(clear.depth);
+        self.clear_visibility(Some(clear.depth));
+    }
+
+    /// Forgets which triangles covered the tile and, if given, clears its depth; the colour
+    /// stays (deferred shading writes every pixel anyway).
+    pub fn clear_visibility(&mut self, depth: Option<f32>) {
+        self.visibility.fill(NO_TRIANGLE);
+        if let Some(depth) = depth {
+            self.depth.fill(depth);
+        }
     }
 }
 
@@ -120,6 +156,7 @@ impl Framebuffer {
             tiles_x,
             color: vec![Clear::BLACK.color; len],
             depth: vec![Clear::BLACK.depth; len],
+            visibility: vec![NO_TRIANGLE; len],
         })
     }
 
@@ -169,8 +206,11 @@ impl Framebuffer {
         let (size, tiles_x) = (self.tile_size, self.tiles_x);
         let image = self.rect();
         let block = (size * size) as usize;
-        let tiles = self.color.par_chunks_mut(block).zip(self.depth.par_chunks_mut(block)).enumerate();
-        tiles.map(move |(index, (color, depth))| Tile { index, rect: tile_rect(index, size, tiles_x, image), size, color, depth })
+        let planes = self.color.par_chunks_mut(block).zip(self.depth.par_chunks_mut(block));
+        let tiles = planes.zip(self.visibility.par_chunks_mut(block)).enumerate();
+        tiles.map(move |(index, ((color, depth), visibility))| {
+            Tile { index, rect: tile_rect(index, size, tiles_x, image), size, color, depth, visibility }
+        })
     }
 
     /// The colours of tile `index` (`tile_size²`, row-major inside the tile) and the pixels of
@@ -199,10 +239,10 @@ impl Framebuffer {
         self.depth[self.offset(x, y)]
     }
 
-    /// Colour and depth of pixel `(x, y)` for writing (the reference rasterizer's access).
-    pub(crate) fn pixel_mut(&mut self, x: u32, y: u32) -> (&mut Vec3, &mut f32) {
+    /// Pixel `(x, y)` for writing (the reference rasterizer's access).
+    pub(crate) fn pixel_mut(&mut self, x: u32, y: u32) -> PixelMut<'_> {
         let i = self.offset(x, y);
-        (&mut self.color[i], &mut self.depth[i])
+        PixelMut { color: &mut self.color[i], depth: &mut self.depth[i], visibility: &mut self.visibility[i] }
     }
 
     fn offset(&self, x: u32, y: u32) -> usize {

@@ -3,15 +3,11 @@
 //! Deliberately simple: for every pixel of a triangle's bounding box, evaluate the three edge
 //! functions from scratch and decide the fill rule by symbolic perturbation instead of by
 //! the edge classification the fast path uses. No tiles, no incremental stepping, one
-//! thread. It calls the same fragment stage as the fast path, so images from the two must
-//! be identical, byte for byte.
+//! thread. Its coverage feeds the same fragment stage as the fast path's, so images from the
+//! two must be identical, byte for byte.
 
 use crate::fixed::pixel_centre;
-use crate::fragment::{self, PixelMut};
-use crate::framebuffer::Framebuffer;
 use crate::setup::{FixedPoint, TriangleSetup, orient2d};
-use crate::shader::Shader;
-use crate::state::DepthMode;
 
 /// `1/ε` of the perturbation. `K² · |E| ≥ 2^60` outweighs `K · |dx| + |dy| < 2^56` whenever
 /// `E ≠ 0`, and `K² · |E| < 2^111` fits `i128`.
@@ -38,23 +34,14 @@ pub fn coverage<V>(tri: &TriangleSetup<V>, x: u32, y: u32) -> Option<[i64; 3]> {
     inside.then(|| [0, 1, 2].map(|i| orient2d(edge(i).0, edge(i).1, p)))
 }
 
-/// Rasterizes `tri` into the whole framebuffer, pixel by pixel; returns the number of
-/// fragments shaded.
-pub fn rasterize<S: Shader>(
-    framebuffer: &mut Framebuffer,
-    tri: &TriangleSetup<S::Varyings>,
-    shader: &S,
-    depth: DepthMode,
-) -> u64 {
-    let mut shaded = 0;
+/// Calls `covered(x, y, e)` for every pixel centre of the image that `tri` covers, testing
+/// every pixel of its bounding box.
+pub fn rasterize<V>(tri: &TriangleSetup<V>, mut covered: impl FnMut(u32, u32, [i64; 3])) {
     for y in tri.bbox.y0..tri.bbox.y1 {
         for x in tri.bbox.x0..tri.bbox.x1 {
             if let Some(e) = coverage(tri, x, y) {
-                let (color, depth_value) = framebuffer.pixel_mut(x, y);
-                let pixel = PixelMut { color, depth: depth_value };
-                shaded += u64::from(fragment::shade(shader, tri, e, (x, y), depth, pixel));
+                covered(x, y, e);
             }
         }
     }
-    shaded
 }

@@ -91,7 +91,7 @@ pub struct TriangleSetup<V> {
     pub draw: u32,
 }
 
-impl<V: Varyings> TriangleSetup<V> {
+impl<V> TriangleSetup<V> {
     /// The three edge functions, edge `i` opposite vertex `i`. They are derived when needed
     /// rather than stored: a few integer operations are cheaper than carrying 96 more bytes
     /// per triangle through binning.

@@ -105,9 +105,27 @@ pub trait Shader: Sync {
     /// Vertex processing: the clip-space position and varyings of one vertex.
     fn vertex(&self, vertex: &Self::Vertex) -> ClipVertex<Self::Varyings>;
 
+    /// Whether [`Shader::fragment`] may return `None`. A shader that never discards should say
+    /// `false`: the pipeline then resolves visibility first and shades every pixel once, in
+    /// batches, instead of shading every fragment that passes the depth test. (A shader that
+    /// says `false` and still returns `None` leaves the pixel at the clear colour.)
+    const DISCARDS: bool = true;
+
     /// Fragment processing: the linear RGB colour of one fragment, or `None` to discard it
     /// (no colour and no depth are written).
     fn fragment(&self, fragment: &Fragment<Self::Varyings>) -> Option<Vec3>;
+
+    /// Fragment processing for many fragments at once: `colors[i]` for `fragments[i]`. The
+    /// pipeline passes batches of up to [`crate::shading::real::LANES`]; a shader can override
+    /// this with SIMD code that gives the same results as [`Shader::fragment`]. A discarded
+    /// fragment leaves its colour as it was.
+    fn fragments(&self, fragments: &[Fragment<Self::Varyings>], colors: &mut [Vec3]) {
+        for (fragment, color) in fragments.iter().zip(colors) {
+            if let Some(c) = self.fragment(fragment) {
+                *color = c;
+            }
+        }
+    }
 }
 
 #[cfg(test)]

@@ -4,6 +4,7 @@
 use glam::Vec3;
 
 use super::Surface;
+use super::real::{Real, V3, pow};
 
 /// A point light: radiant intensity `I`, falling off as `I / r²`.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -63,21 +64,23 @@ pub struct BlinnPhong {
 }
 
 impl Surface for BlinnPhong {
-    fn shade(&self, p: Vec3, n: Vec3) -> Vec3 {
+    fn shade<R: Real>(&self, p: V3<R>, n: V3<R>) -> V3<R> {
         let m = &self.material;
-        let ambient = m.ka * self.ambient;
-        let mut color = if self.ambient_per_light { Vec3::ZERO } else { ambient };
-        let v = (self.viewer - p).normalize();
+        let ambient = V3::splat(m.ka * self.ambient);
+        let mut color = if self.ambient_per_light { V3::splat(Vec3::ZERO) } else { ambient };
+        let (kd, ks, shininess) = (V3::splat(m.kd), V3::splat(m.ks), R::splat(m.shininess));
+        let v = (V3::splat(self.viewer) - p).normalize();
         for light in &self.lights {
-            let r = light.position - p;
+            let r = V3::splat(light.position) - p;
             let l = r.normalize();
             let h = (v + l).normalize();
-            let received = light.intensity / r.dot(r);
+            // Intensity falls off with the square of the distance.
+            let received = V3::splat(light.intensity).scale(R::splat(1.0) / r.dot(r));
             if self.ambient_per_light {
-                color += ambient;
+                color = color + ambient;
             }
-            color += m.kd * received * n.dot(l).max(0.0);
-            color += m.ks * received * n.dot(h).max(0.0).powf(m.shininess);
+            color = color + kd.mul(received).scale(n.dot(l).max(R::splat(0.0)));
+            color = color + ks.mul(received).scale(pow(n.dot(h).max(R::splat(0.0)), shininess));
         }
         color
     }
@@ -102,20 +105,20 @@ mod tests {
         let light = PointLight { position: Vec3::new(0.0, 0.0, 4.0), intensity: Vec3::splat(16.0) };
         let s = lambert_only(vec![light], false);
         // Head-on at distance 4: 0.1 + 0.5 · 16/16 · 1.
-        assert!((s.shade(Vec3::ZERO, Vec3::Z) - Vec3::splat(0.6)).length() < 1e-6);
+        assert!((s.shade_one(Vec3::ZERO, Vec3::Z) - Vec3::splat(0.6)).length() < 1e-6);
         // Tilted by 60°: the cosine halves the diffuse term.
         let n = Vec3::new(3f32.sqrt() / 2.0, 0.0, 0.5);
-        assert!((s.shade(Vec3::ZERO, n) - Vec3::splat(0.35)).length() < 1e-6);
+        assert!((s.shade_one(Vec3::ZERO, n) - Vec3::splat(0.35)).length() < 1e-6);
         // Facing away: ambient only.
-        assert_eq!(s.shade(Vec3::ZERO, -Vec3::Z), Vec3::splat(0.1));
+        assert_eq!(s.shade_one(Vec3::ZERO, -Vec3::Z), Vec3::splat(0.1));
     }
 
     #[test]
     fn ambient_per_light_counts_once_per_light() {
         let dark = PointLight { position: Vec3::Z, intensity: Vec3::ZERO };
-        assert_eq!(lambert_only(vec![dark, dark], true).shade(Vec3::ZERO, Vec3::Z), Vec3::splat(0.2));
-        assert_eq!(lambert_only(vec![], true).shade(Vec3::ZERO, Vec3::Z), Vec3::ZERO);
-        assert_eq!(lambert_only(vec![], false).shade(Vec3::ZERO, Vec3::Z), Vec3::splat(0.1));
+        assert_eq!(lambert_only(vec![dark, dark], true).shade_one(Vec3::ZERO, Vec3::Z), Vec3::splat(0.2));
+        assert_eq!(lambert_only(vec![], true).shade_one(Vec3::ZERO, Vec3::Z), Vec3::ZERO);
+        assert_eq!(lambert_only(vec![], false).shade_one(Vec3::ZERO, Vec3::Z), Vec3::splat(0.1));
     }
 
     #[test]
@@ -125,8 +128,8 @@ mod tests {
             material: Material { ka: Vec3::ZERO, kd: Vec3::ZERO, ks: Vec3::ONE, shininess: 100.0 },
             ..lambert_only(vec![light], false)
         };
-        assert!((s.shade(Vec3::ZERO, Vec3::Z) - Vec3::ONE).length() < 1e-6);
+        assert!((s.shade_one(Vec3::ZERO, Vec3::Z) - Vec3::ONE).length() < 1e-6);
         let off = Vec3::new(0.3, 0.0, 1.0).normalize();
-        assert!(s.shade(Vec3::ZERO, off).x < 0.02);
+        assert!(s.shade_one(Vec3::ZERO, off).x < 0.02);
     }
 }

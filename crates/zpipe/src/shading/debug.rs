@@ -3,14 +3,15 @@
 use glam::Vec3;
 
 use super::Surface;
+use super::real::{Real, V3};
 
 /// The normal as a colour, `(n + 1) / 2`. Use it with view-space [`super::Spaces`].
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
 pub struct NormalColor;
 
 impl Surface for NormalColor {
-    fn shade(&self, _: Vec3, n: Vec3) -> Vec3 {
-        (n + 1.0) * 0.5
+    fn shade<R: Real>(&self, _: V3<R>, n: V3<R>) -> V3<R> {
+        (n + V3::splat(Vec3::ONE)).scale(R::splat(0.5))
     }
 }
 
@@ -25,9 +26,10 @@ pub struct DepthGrey {
 }
 
 impl Surface for DepthGrey {
-    fn shade(&self, p: Vec3, _: Vec3) -> Vec3 {
-        let distance = -p.z;
-        Vec3::splat(((self.far - distance) / (self.far - self.near)).clamp(0.0, 1.0))
+    fn shade<R: Real>(&self, p: V3<R>, _: V3<R>) -> V3<R> {
+        let distance = R::splat(0.0) - p.z;
+        let grey = ((R::splat(self.far) - distance) / R::splat(self.far - self.near)).clamp(0.0, 1.0);
+        V3 { x: grey, y: grey, z: grey }
     }
 }
 
@@ -39,7 +41,7 @@ pub struct Unlit {
 }
 
 impl Surface for Unlit {
-    fn shade(&self, _: Vec3, _: Vec3) -> Vec3 {
-        self.color
+    fn shade<R: Real>(&self, _: V3<R>, _: V3<R>) -> V3<R> {
+        V3::splat(self.color)
     }
 }

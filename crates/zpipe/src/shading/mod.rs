@@ -14,20 +14,31 @@
 //! its own monomorphised pipeline.
 
 mod blinn_phong;
+pub mod real;
 mod debug;
 
 use glam::{Mat3, Mat4, Vec3};
+use wide::f32x8;
 
 pub use blinn_phong::{BlinnPhong, Material, PointLight};
 pub use debug::{DepthGrey, NormalColor, Unlit};
 
+use self::real::{LANES, Real, V3};
 use crate::mesh::{FlatVertex, Vertex};
 use crate::shader::{ClipVertex, Flat, Fragment, Shader, Varyings};
 
 /// A shading function: the linear RGB colour of a surface point, before clamping.
+///
+/// It is generic over [`Real`] so that one body serves a single point (per vertex or per
+/// triangle) and eight pixels at once, with identical results lane by lane.
 pub trait Surface: Sync {
     /// The colour at `position` with unit `normal`, both in the shading space.
-    fn shade(&self, position: Vec3, normal: Vec3) -> Vec3;
+    fn shade<R: Real>(&self, position: V3<R>, normal: V3<R>) -> V3<R>;
+
+    /// [`Surface::shade`] for one point, as `glam` vectors.
+    fn shade_one(&self, position: Vec3, normal: Vec3) -> Vec3 {
+        self.shade(V3::from(position), V3::from(normal)).into()
+    }
 }
 
 /// The matrices that take object space to clip space and to the shading space.
@@ -90,6 +101,7 @@ pub struct PerPixel<S> {
 impl<S: Surface> Shader for PerPixel<S> {
     type Vertex = Vertex;
     type Varyings = SurfacePoint;
+    const DISCARDS: bool = false;
 
     fn vertex(&self, v: &Vertex) -> ClipVertex<SurfacePoint> {
         ClipVertex {
@@ -103,7 +115,22 @@ impl<S: Surface> Shader for PerPixel<S> {
 
     fn fragment(&self, f: &Fragment<SurfacePoint>) -> Option<Vec3> {
         let p = f.varyings;
-        Some(clamp01(self.surface.shade(p.position, p.normal.normalize())))
+        let normal = V3::from(p.normal).normalize();
+        Some(self.surface.shade(V3::from(p.position), normal).saturate().into())
+    }
+
+    /// Eight pixels at a time; the same bits as [`PerPixel::fragment`] per pixel.
+    fn fragments(&self, fragments: &[Fragment<SurfacePoint>], colors: &mut [Vec3]) {
+        for (batch, out) in fragments.chunks(LANES).zip(colors.chunks_mut(LANES)) {
+            let mut positions = [Vec3::ZERO; LANES];
+            let mut normals = [Vec3::ZERO; LANES];
+            for (i, f) in batch.iter().enumerate() {
+                (positions[i], normals[i]) = (f.varyings.position, f.varyings.normal);
+            }
+            let (p, n) = (V3::<f32x8>::gather(&positions), V3::<f32x8>::gather(&normals).normalize());
+            let shaded = self.surface.shade(p, n).saturate();
+            out.iter_mut().enumerate().for_each(|(i, c)| *c = shaded.lane(i));
+        }
     }
 }
 
@@ -119,10 +146,12 @@ pub struct PerVertex<S> {
 impl<S: Surface> Shader for PerVertex<S> {
     type Vertex = Vertex;
     type Varyings = Vec3;
+    const DISCARDS: bool = false;
 
     fn vertex(&self, v: &Vertex) -> ClipVertex<Vec3> {
-        let normal = (self.spaces.normal * v.normal).normalize();
-        let color = clamp01(self.surface.shade(self.spaces.shading_position(v.position), normal));
+        let normal = V3::from(self.spaces.normal * v.normal).normalize();
+        let position = V3::from(self.spaces.shading_position(v.position));
+        let color = self.surface.shade(position, normal).saturate().into();
         ClipVertex { position: self.spaces.clip_position(v.position), varyings: color }
     }
 
@@ -143,12 +172,14 @@ pub struct PerTriangle<S> {
 impl<S: Surface> Shader for PerTriangle<S> {
     type Vertex = FlatVertex;
     type Varyings = Flat<Vec3>;
+    const DISCARDS: bool = false;
 
     /// The three vertices of a triangle carry the same centroid and face normal, so they
     /// compute the same colour; `Flat` hands it to every fragment unchanged.
     fn vertex(&self, v: &FlatVertex) -> ClipVertex<Flat<Vec3>> {
-        let normal = (self.spaces.normal * v.normal).normalize();
-        let color = clamp01(self.surface.shade(self.spaces.shading_position(v.centroid), normal));
+        let normal = V3::from(self.spaces.normal * v.normal).normalize();
+        let centroid = V3::from(self.spaces.shading_position(v.centroid));
+        let color = self.surface.shade(centroid, normal).saturate().into();
         ClipVertex { position: self.spaces.clip_position(v.position), varyings: Flat(color) }
     }
 

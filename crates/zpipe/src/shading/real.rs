@@ -1,0 +1,316 @@
+//! Numbers that are one value or eight at once.
+//!
+//! A shading function is written once, generic over [`Real`], and runs on one `f32` (per
+//! vertex, per triangle) or on an `f32x8` of eight pixels at a time. Both use the same
+//! operations in the same order, each exactly rounded (IEEE add, multiply, divide, square
+//! root, compare), so a lane of the SIMD result has the same bits as the scalar result. That
+//! includes [`pow`]: the C library's `powf` is neither vectorised nor cheap, and its slow path
+//! for results that underflow (most of a specular lobe) costs more than the whole shader.
+
+use std::ops::{Add, Mul, Sub};
+
+use wide::{f32x8, i32x8};
+
+/// Lanes processed at once by the SIMD shaders.
+pub const LANES: usize = 8;
+
+/// A number, or several processed in lock step.
+pub trait Real: Copy + Add<Output = Self> + Sub<Output = Self> + Mul<Output = Self> + std::ops::Div<Output = Self> {
+    /// Every lane `x`.
+    fn splat(x: f32) -> Self;
+    /// The square root, exactly rounded.
+    fn sqrt(self) -> Self;
+    /// Lane by lane: `then` where `self < other`, else `otherwise` (NaN compares false).
+    fn select_lt(self, other: Self, then: Self, otherwise: Self) -> Self;
+    /// For positive normal numbers: the mantissa in [1, 2) and the unbiased exponent.
+    fn mantissa_exponent(self) -> (Self, Self);
+    /// `2^e` for an integer-valued `e` in [−126, 127].
+    fn exp2_integer(e: Self) -> Self;
+
+    /// The larger of two values (`other` when either is NaN).
+    #[inline]
+    #[must_use]
+    fn max(self, other: Self) -> Self {
+        other.select_lt(self, self, other)
+    }
+
+    /// The smaller of two values (`other` when either is NaN).
+    #[inline]
+    #[must_use]
+    fn min(self, other: Self) -> Self {
+        self.select_lt(other, self, other)
+    }
+
+    /// Clamped to [`lo`, `hi`].
+    #[inline]
+    #[must_use]
+    fn clamp(self, lo: f32, hi: f32) -> Self {
+        self.max(Self::splat(lo)).min(Self::splat(hi))
+    }
+}
+
+impl Real for f32 {
+    #[inline]
+    fn splat(x: f32) -> Self {
+        x
+    }
+    #[inline]
+    fn sqrt(self) -> Self {
+        f32::sqrt(self)
+    }
+    #[inline]
+    fn select_lt(self, other: Self, then: Self, otherwise: Self) -> Self {
+        if self < other { then } else { otherwise }
+    }
+    #[inline]
+    fn mantissa_exponent(self) -> (Self, Self) {
+        let bits = self.to_bits();
+        let exponent = ((bits >> MANTISSA_BITS) & 0xff) as i32 - EXPONENT_BIAS;
+        (f32::from_bits((bits & MANTISSA_MASK) | ONE_BITS), exponent as f32)
+    }
+    #[inline]
+    fn exp2_integer(e: Self) -> Self {
+        f32::from_bits(((e as i32 + EXPONENT_BIAS) as u32) << MANTISSA_BITS)
+    }
+}
+
+impl Real for f32x8 {
+    #[inline]
+    fn splat(x: f32) -> Self {
+        f32x8::splat(x)
+    }
+    #[inline]
+    fn sqrt(self) -> Self {
+        f32x8::sqrt(self)
+    }
+    #[inline]
+    fn select_lt(self, other: Self, then: Self, otherwise: Self) -> Self {
+        self.simd_lt(other).select(then, otherwise)
+    }
+    #[inline]
+    fn mantissa_exponent(self) -> (Self, Self) {
+        let bits: i32x8 = wide::bytemuck::cast(self);
+        let exponent = ((bits >> MANTISSA_BITS as i32) & i32x8::splat(0xff)) - i32x8::splat(EXPONENT_BIAS);
+        let mantissa = (bits & i32x8::splat(MANTISSA_MASK as i32)) | i32x8::splat(ONE_BITS as i32);
+        (wide::bytemuck::cast(mantissa), f32x8::from_i32x8(exponent))
+    }
+    #[inline]
+    fn exp2_integer(e: Self) -> Self {
+        let biased = e.trunc_int() + i32x8::splat(EXPONENT_BIAS);
+        wide::bytemuck::cast(biased << MANTISSA_BITS as i32)
+    }
+}
+
+/// Mantissa bits of an `f32`.
+const MANTISSA_BITS: u32 = 23;
+/// The exponent bias of an `f32`.
+const EXPONENT_BIAS: i32 = 127;
+/// The mantissa field of an `f32`.
+const MANTISSA_MASK: u32 = (1 << MANTISSA_BITS) - 1;
+/// The bits of 1.0: exponent field at the bias, mantissa zero.
+const ONE_BITS: u32 = (EXPONENT_BIAS as u32) << MANTISSA_BITS;
+/// `1.5 · 2^23`: adding it to a value below `2^22` in magnitude rounds it to an integer.
+const ROUND_MAGIC: f32 = 12_582_912.0;
+/// The smallest positive normal `f32`; below it, `pow` returns 0 (as do results below it).
+const MIN_NORMAL: f32 = f32::MIN_POSITIVE;
+
+/// `log2(m)` for `m` in [√½, √2), from `atanh`: with `t = (m − 1)/(m + 1)`, `|t| ≤ 0.172`,
+/// `log2 m = (2/ln 2)(t + t³/3 + t⁵/5 + t⁷/7 + t⁹/9)`, good to about 1e-9.
+#[inline]
+fn log2_near_one<R: Real>(m: R) -> R {
+    let one = R::splat(1.0);
+    let t = (m - one) / (m + one);
+    let t2 = t * t;
+    let series = R::splat(1.0 / 9.0) * t2 + R::splat(1.0 / 7.0);
+    let series = series * t2 + R::splat(1.0 / 5.0);
+    let series = series * t2 + R::splat(1.0 / 3.0);
+    let series = series * t2 + one;
+    R::splat(2.0 * std::f32::consts::LOG2_E) * t * series
+}
+
+/// `log2(x)` for positive normal `x`.
+#[inline]
+pub fn log2<R: Real>(x: R) -> R {
+    let (m, e) = x.mantissa_exponent();
+    // Move the mantissa into [√½, √2) so that the series converges fast on both sides of 1.
+    let high = R::splat(std::f32::consts::SQRT_2).select_lt(m, R::splat(1.0), R::splat(0.0));
+    let m = m * (R::splat(1.0) - high * R::splat(0.5));
+    e + high + log2_near_one(m)
+}
+
+/// `2^f` for `f` in [−½, ½], Taylor to degree 7 (error below 3e-10).
+#[inline]
+fn exp2_near_zero<R: Real>(f: R) -> R {
+    let x = f * R::splat(std::f32::consts::LN_2);
+    let mut sum = R::splat(1.0 / 5040.0);
+    for k in [720.0, 120.0, 24.0, 6.0, 2.0, 1.0, 1.0] {
+        sum = sum * x + R::splat(1.0 / k);
+    }
+    sum
+}
+
+/// `2^y`; 0 below the normal range, `2^127` at most.
+#[inline]
+pub fn exp2<R: Real>(y: R) -> R {
+    let y = y.clamp(-127.0, 127.0);
+    let whole = (y + R::splat(ROUND_MAGIC)) - R::splat(ROUND_MAGIC);
+    let value = exp2_near_zero(y - whole) * R::exp2_integer(whole.max(R::splat(-126.0)));
+    y.select_lt(R::splat(-126.0), R::splat(0.0), value)
+}
+
+/// `x^p` for `x ≥ 0` and `p > 0`: `2^(p · log2 x)`, 0 where `x` or the result is below the
+/// normal range.
+#[inline]
+pub fn pow<R: Real>(x: R, p: R) -> R {
+    let safe = x.max(R::splat(MIN_NORMAL));
+    let value = exp2(p * log2(safe));
+    x.select_lt(R::splat(MIN_NORMAL), R::splat(0.0), value)
+}
+
+/// A 3-vector of [`Real`]s: one point or direction, or eight of them.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct V3<R> {
+    /// x component(s).
+    pub x: R,
+    /// y component(s).
+    pub y: R,
+    /// z component(s).
+    pub z: R,
+}
+
+impl<R: Real> V3<R> {
+    /// `v` in every lane.
+    #[inline]
+    #[must_use]
+    pub fn splat(v: glam::Vec3) -> Self {
+        Self { x: R::splat(v.x), y: R::splat(v.y), z: R::splat(v.z) }
+    }
+
+    /// The dot product.
+    #[inline]
+    #[must_use]
+    pub fn dot(self, o: Self) -> R {
+        self.x * o.x + self.y * o.y + self.z * o.z
+    }
+
+    /// Scaled to unit length, as `glam`'s `normalize` (times the reciprocal of the length).
+    #[inline]
+    #[must_use]
+    pub fn normalize(self) -> Self {
+        self.scale(R::splat(1.0) / self.dot(self).sqrt())
+    }
+
+    /// Every component times `s`.
+    #[inline]
+    #[must_use]
+    pub fn scale(self, s: R) -> Self {
+        Self { x: self.x * s, y: self.y * s, z: self.z * s }
+    }
+
+    /// Component-wise product.
+    #[inline]
+    #[must_use]
+    pub fn mul(self, o: Self) -> Self {
+        Self { x: self.x * o.x, y: self.y * o.y, z: self.z * o.z }
+    }
+
+    /// Every component clamped to [0, 1].
+    #[inline]
+    #[must_use]
+    pub fn saturate(self) -> Self {
+        Self { x: self.x.clamp(0.0, 1.0), y: self.y.clamp(0.0, 1.0), z: self.z.clamp(0.0, 1.0) }
+    }
+}
+
+impl<R: Real> Add for V3<R> {
+    type Output = Self;
+    #[inline]
+    fn add(self, o: Self) -> Self {
+        Self { x: self.x + o.x, y: self.y + o.y, z: self.z + o.z }
+    }
+}
+
+impl<R: Real> Sub for V3<R> {
+    type Output = Self;
+    #[inline]
+    fn sub(self, o: Self) -> Self {
+        Self { x: self.x - o.x, y: self.y - o.y, z: self.z - o.z }
+    }
+}
+
+impl From<glam::Vec3> for V3<f32> {
+    fn from(v: glam::Vec3) -> Self {
+        Self { x: v.x, y: v.y, z: v.z }
+    }
+}
+
+impl From<V3<f32>> for glam::Vec3 {
+    fn from(v: V3<f32>) -> Self {
+        glam::Vec3::new(v.x, v.y, v.z)
+    }
+}
+
+impl V3<f32x8> {
+    /// Eight vectors into one of eight lanes (missing ones are zero).
+    #[must_use]
+    pub fn gather(v: &[glam::Vec3]) -> Self {
+        let lane = |f: fn(&glam::Vec3) -> f32| {
+            let mut a = [0.0; LANES];
+            a.iter_mut().zip(v).for_each(|(a, v)| *a = f(v));
+            f32x8::from(a)
+        };
+        Self { x: lane(|v| v.x), y: lane(|v| v.y), z: lane(|v| v.z) }
+    }
+
+    /// Lane `i` as a vector.
+    #[must_use]
+    pub fn lane(&self, i: usize) -> glam::Vec3 {
+        glam::Vec3::new(self.x.as_array()[i], self.y.as_array()[i], self.z.as_array()[i])
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Relative accuracy where a value can reach an 8-bit output (above 2^-8 it errs by less
+    /// than 2e-6 of itself); below that only the absolute error matters.
+    #[test]
+    fn pow_is_accurate_where_shading_needs_it() {
+        for &p in &[1.0f32, 5.0, 30.0, 150.0, 1000.0] {
+            for i in 0..=1000 {
+                let x = i as f32 / 1000.0;
+                let (got, want) = (pow(x, p), f64::from(x).powf(f64::from(p)));
+                assert!((f64::from(got) - want).abs() <= 2e-6 * want + 1e-9, "{x}^{p} = {got}, want {want}");
+            }
+        }
+        assert_eq!(pow(0.0f32, 150.0), 0.0);
+        assert_eq!(pow(1.0f32, 150.0), 1.0);
+    }
+
+    #[test]
+    fn every_lane_has_the_bits_of_the_scalar_result() {
+        let xs: [f32; LANES] = [0.0, 1e-30, 0.3, 0.55, 0.7071, 0.9, 0.999_99, 1.0];
+        let wide_pow = pow(f32x8::from(xs), f32x8::splat(150.0));
+        let wide_log = log2(f32x8::from(xs.map(|x| x + 0.5)));
+        let wide_exp = exp2(f32x8::from(xs.map(|x| x * 40.0 - 30.0)));
+        for (i, &x) in xs.iter().enumerate() {
+            assert_eq!(wide_pow.as_array()[i].to_bits(), pow(x, 150.0).to_bits(), "pow lane {i}");
+            assert_eq!(wide_log.as_array()[i].to_bits(), log2(x + 0.5).to_bits(), "log2 lane {i}");
+            assert_eq!(wide_exp.as_array()[i].to_bits(), exp2(x * 40.0 - 30.0).to_bits(), "exp2 lane {i}");
+        }
+    }
+
+    #[test]
+    fn exp2_and_log2_invert_each_other() {
+        for i in -1260..1270 {
+            let y = i as f32 / 10.0;
+            let want = 2f64.powf(f64::from(y));
+            assert!((f64::from(exp2(y)) - want).abs() <= 1e-6 * want, "2^{y}");
+        }
+        assert_eq!(exp2(-200.0f32), 0.0);
+        for x in [1e-37f32, 0.001, 0.5, 1.0, 1.41, 3.0, 1e30] {
+            assert!((f64::from(log2(x)) - f64::from(x).log2()).abs() < 1e-5, "log2 {x}");
+        }
+    }
+}
