@@ -51,7 +51,7 @@ pub struct Bins {
 
 impl Bins {
     /// Rebuilds the bins for `triangles`, reusing the allocations.
-    pub fn fill<V>(&mut self, grid: TileGrid, triangles: &[TriangleSetup<V>]) {
+    pub fn fill(&mut self, grid: TileGrid, triangles: &[TriangleSetup]) {
         self.offsets.clear();
         self.offsets.resize(grid.tiles + 1, 0);
         for tri in triangles {

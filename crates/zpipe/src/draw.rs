@@ -20,7 +20,8 @@ use crate::Error;
 use crate::bin::{Bins, TileGrid};
 use crate::clip::{Classification, ClipVolume, classify, clip_triangle};
 use crate::framebuffer::{Framebuffer, PixelMut, PixelRect, Tile};
-use crate::setup::{TriangleSetup, setup_polygon};
+use crate::fragment::Shadeable;
+use crate::setup::{SetUp, setup_polygon};
 use crate::shader::{ClipVertex, Shader, Varyings};
 use crate::state::{Clear, CullMode, DepthMode, RasterState};
 use crate::{fragment, raster, raster_ref, vertex};
@@ -182,13 +183,13 @@ enum Span {
 #[derive(Debug)]
 struct Chunk<V> {
     span: Span,
-    triangles: Vec<TriangleSetup<V>>,
+    set_up: SetUp<V>,
     bins: Bins,
 }
 
 impl<V> Default for Chunk<V> {
     fn default() -> Self {
-        Self { span: Span::Empty, triangles: Vec::new(), bins: Bins::default() }
+        Self { span: Span::Empty, set_up: SetUp::default(), bins: Bins::default() }
     }
 }
 
@@ -242,7 +243,7 @@ impl<V: Varyings> Pipeline<V> {
             Order::Explicit(refs) => refs.len(),
         };
         let chunks = &self.chunks[..self.active_chunks];
-        stats.set_up = chunks.iter().map(|c| c.triangles.len()).sum();
+        stats.set_up = chunks.iter().map(|c| c.set_up.len()).sum();
         stats.binned = chunks.iter().map(|c| c.bins.len()).sum();
     }
 
@@ -287,12 +288,12 @@ impl<V: Varyings> Pipeline<V> {
         let cull = pass.state.cull;
         let shaded = &self.shaded;
         self.chunks[..self.active_chunks].par_iter_mut().for_each(|chunk| {
-            chunk.triangles.clear();
+            chunk.set_up.clear();
             let mut emit = |draw: u32, triangle: usize| {
                 let [a, b, c] = pass.draws[draw as usize].triangles[triangle];
                 let vertices = &shaded[draw as usize];
                 let tri = [vertices[a as usize], vertices[b as usize], vertices[c as usize]];
-                process_triangle(tri, &volume, viewport, cull, draw, &mut chunk.triangles);
+                process_triangle(tri, &volume, viewport, cull, draw, &mut chunk.set_up);
             };
             match (chunk.span, pass.order) {
                 (Span::Draw { draw, start, end }, _) => (start..end).for_each(|t| emit(draw, t)),
@@ -303,7 +304,7 @@ impl<V: Varyings> Pipeline<V> {
                     unreachable!("plan_chunks gives every active chunk a span of this pass")
                 }
             }
-            chunk.bins.fill(grid, &chunk.triangles);
+            chunk.bins.fill(grid, &chunk.set_up.triangles);
         });
     }
 
@@ -313,21 +314,32 @@ impl<V: Varyings> Pipeline<V> {
         let chunks = &self.chunks[..self.active_chunks];
         let depth = pass.state.depth;
         let shader = |draw: u32| pass.draws[draw as usize].shader;
-        let triangle = |id: u32| &chunks[(id >> ID_INDEX_BITS) as usize].triangles[(id & ID_INDEX_MASK) as usize];
+        let triangle = |id: u32| {
+            let (set_up, i) = (&chunks[(id >> ID_INDEX_BITS) as usize].set_up, (id & ID_INDEX_MASK) as usize);
+            (&set_up.triangles[i], &set_up.interpolants[i])
+        };
         let background = pass.clear.map(|c| c.color);
         match self.rasterizer {
             Rasterizer::Tiled => target
                 .tiles_mut()
                 .map(|mut tile| {
-                    prepare_tile::<S>(&mut tile, pass.clear);
                     let index = tile.index;
+                    if chunks.iter().all(|c| c.bins.tile(index).is_empty()) {
+                        // Nothing to draw: at most a clear, which costs nothing until read.
+                        if let Some(clear) = pass.clear {
+                            tile.clear_lazily(clear);
+                        }
+                        return 0;
+                    }
+                    prepare_tile::<S>(&mut tile, pass.clear);
                     let mut shaded = 0;
                     for (c, chunk) in chunks.iter().enumerate() {
                         for &t in chunk.bins.tile(index) {
-                            let (tri, id) = (&chunk.triangles[t as usize], triangle_id(c, t as usize));
-                            let rect = tile.rect;
-                            raster::rasterize(tri, rect, |x, y, e| {
-                                shaded += fragment_op(shader(tri.draw), tri, e, (x, y), id, depth, tile.pixel_mut(x, y));
+                            let (t, rect) = (t as usize, tile.rect);
+                            let shadeable = (&chunk.set_up.triangles[t], &chunk.set_up.interpolants[t]);
+                            raster::rasterize(shadeable.0, rect, |x, y, e| {
+                                let pixel = tile.pixel_mut(x, y);
+                                shaded += fragment_op(shader, shadeable, e, (x, y), triangle_id(c, t), depth, pixel);
                             });
                         }
                     }
@@ -338,10 +350,10 @@ impl<V: Varyings> Pipeline<V> {
                 target.tiles_mut().for_each(|mut tile| prepare_tile::<S>(&mut tile, pass.clear));
                 let mut shaded = 0;
                 for (c, chunk) in chunks.iter().enumerate() {
-                    for (t, tri) in chunk.triangles.iter().enumerate() {
-                        raster_ref::rasterize(tri, |x, y, e| {
+                    for (t, shadeable) in chunk.set_up.triangles.iter().zip(&chunk.set_up.interpolants).enumerate() {
+                        raster_ref::rasterize(shadeable.0, |x, y, e| {
                             let pixel = target.pixel_mut(x, y);
-                            shaded += fragment_op(shader(tri.draw), tri, e, (x, y), triangle_id(c, t), depth, pixel);
+                            shaded += fragment_op(shader, shadeable, e, (x, y), triangle_id(c, t), depth, pixel);
                         });
                     }
                 }
@@ -377,9 +389,9 @@ fn prepare_tile<S: Shader>(tile: &mut Tile<'_>, clear: Option<Clear>) {
 /// What a covered pixel does: shade now (shaders that may discard) or record visibility;
 /// returns the number of fragments shaded.
 #[inline]
-fn fragment_op<S: Shader>(
-    shader: &S,
-    tri: &TriangleSetup<S::Varyings>,
+fn fragment_op<'s, S: Shader + 's>(
+    shader: impl Fn(u32) -> &'s S,
+    triangle: Shadeable<'_, S::Varyings>,
     e: [i64; 3],
     xy: (u32, u32),
     id: u32,
@@ -387,9 +399,9 @@ fn fragment_op<S: Shader>(
     pixel: PixelMut<'_>,
 ) -> u64 {
     if S::DISCARDS {
-        u64::from(fragment::shade_forward(shader, tri, e, xy, depth, pixel))
+        u64::from(fragment::shade_forward(shader(triangle.1.draw), triangle, e, xy, depth, pixel))
     } else {
-        fragment::resolve_visibility(tri, e, id, depth, pixel);
+        fragment::resolve_visibility(triangle.0, e, id, depth, pixel);
         0
     }
 }
@@ -401,7 +413,7 @@ fn process_triangle<V: Varyings>(
     viewport: PixelRect,
     cull: CullMode,
     draw: u32,
-    out: &mut Vec<TriangleSetup<V>>,
+    out: &mut SetUp<V>,
 ) {
     match classify(volume, &tri) {
         Classification::Outside => {}

@@ -16,17 +16,20 @@ use glam::Vec3;
 
 use crate::fixed::pixel_centre;
 use crate::framebuffer::{NO_TRIANGLE, PixelMut, Tile};
-use crate::setup::TriangleSetup;
+use crate::setup::{Interpolants, TriangleSetup};
 use crate::shader::{Fragment, Shader, Varyings};
 use crate::shading::real::LANES;
 use crate::state::DepthMode;
 
-/// The fragment of `tri` at pixel `(x, y)`, whose edge values are `e`, and its depth.
+/// A set-up triangle with the data to shade it.
+pub type Shadeable<'a, V> = (&'a TriangleSetup, &'a Interpolants<V>);
+
+/// The fragment of a triangle at pixel `(x, y)`, whose edge values are `e`.
 #[inline]
-fn fragment_at<V: Varyings>(tri: &TriangleSetup<V>, e: [i64; 3], (x, y): (u32, u32)) -> Fragment<V> {
+fn fragment_at<V: Varyings>((tri, attrs): Shadeable<'_, V>, e: [i64; 3], (x, y): (u32, u32)) -> Fragment<V> {
     let b = tri.barycentrics(e);
-    let varyings = V::interpolate(&tri.varyings, tri.perspective_weights(b));
-    Fragment { x, y, depth: tri.depth_at(b), front_facing: tri.front_facing, varyings }
+    let varyings = V::interpolate(&attrs.varyings, attrs.perspective_weights(b));
+    Fragment { x, y, depth: tri.depth_at(b), front_facing: attrs.front_facing, varyings }
 }
 
 /// The depth test: whether a fragment at `depth` is kept over `stored` (NaN never is).
@@ -38,7 +41,7 @@ fn passes(depth_mode: DepthMode, depth: f32, stored: f32) -> bool {
 /// Visibility pass: if the fragment of `tri` with edge values `e` passes the depth test,
 /// write its depth and record `id` as the triangle the pixel shows.
 #[inline]
-pub fn resolve_visibility<V: Varyings>(tri: &TriangleSetup<V>, e: [i64; 3], id: u32, depth_mode: DepthMode, pixel: PixelMut<'_>) {
+pub fn resolve_visibility(tri: &TriangleSetup, e: [i64; 3], id: u32, depth_mode: DepthMode, pixel: PixelMut<'_>) {
     let depth = tri.depth_at(tri.barycentrics(e));
     if passes(depth_mode, depth, *pixel.depth) {
         *pixel.visibility = id;
@@ -53,17 +56,17 @@ pub fn resolve_visibility<V: Varyings>(tri: &TriangleSetup<V>, e: [i64; 3], id: 
 #[inline]
 pub fn shade_forward<S: Shader>(
     shader: &S,
-    tri: &TriangleSetup<S::Varyings>,
+    triangle: Shadeable<'_, S::Varyings>,
     e: [i64; 3],
     xy: (u32, u32),
     depth_mode: DepthMode,
     pixel: PixelMut<'_>,
 ) -> bool {
-    let depth = tri.depth_at(tri.barycentrics(e));
+    let depth = triangle.0.depth_at(triangle.0.barycentrics(e));
     if !passes(depth_mode, depth, *pixel.depth) {
         return false;
     }
-    if let Some(color) = shader.fragment(&fragment_at(tri, e, xy)) {
+    if let Some(color) = shader.fragment(&fragment_at(triangle, e, xy)) {
         *pixel.color = color;
         if depth_mode.write {
             *pixel.depth = depth;
@@ -86,7 +89,7 @@ struct Batch<V> {
 /// shader. Returns the number of fragments shaded.
 pub fn shade_tile<'t, S: Shader + 't>(
     tile: &mut Tile<'_>,
-    triangle: impl Fn(u32) -> &'t TriangleSetup<S::Varyings>,
+    triangle: impl Fn(u32) -> Shadeable<'t, S::Varyings>,
     shader: impl Fn(u32) -> &'t S,
     background: Option<Vec3>,
 ) -> u64 {
@@ -109,13 +112,14 @@ pub fn shade_tile<'t, S: Shader + 't>(
                 }
                 continue;
             }
-            let tri = triangle(id);
+            let (tri, attrs) = triangle(id);
             let e = tri.edges().map(|edge| edge.at(pixel_centre(i64::from(x)), pixel_centre(i64::from(y))));
-            let fragment = fragment_at(tri, e, (x, y));
-            let b = batch.get_or_insert_with(|| Batch { draw: tri.draw, fragments: [fragment; LANES], offsets: [0; LANES], len: 0 });
-            if b.draw != tri.draw || b.len == LANES {
+            let fragment = fragment_at((tri, attrs), e, (x, y));
+            let draw = attrs.draw;
+            let b = batch.get_or_insert_with(|| Batch { draw, fragments: [fragment; LANES], offsets: [0; LANES], len: 0 });
+            if b.draw != draw || b.len == LANES {
                 flush(b, tile.color);
-                b.draw = tri.draw;
+                b.draw = draw;
             }
             (b.fragments[b.len], b.offsets[b.len]) = (fragment, offset);
             b.len += 1;

@@ -3,6 +3,10 @@
 //! Visibility is the id of the triangle that covers each pixel (written by the raster stage,
 //! read by deferred fragment shading); [`NO_TRIANGLE`] where none does.
 //!
+//! Clears are lazy ("fast clear"): a tile that no triangle touches is only marked as cleared,
+//! and every reader of the framebuffer sees the clear values there. A frame therefore never
+//! writes the pixels of empty tiles.
+//!
 //! Each tile of `tile_size × tile_size` pixels is one contiguous block of every buffer, so
 //! the raster stage hands every worker thread a disjoint `&mut` tile ([`Framebuffer::tiles_mut`])
 //! that stays in its cache, and no two threads ever share a pixel. Tiles on the right and
@@ -59,6 +63,17 @@ pub struct Framebuffer {
     color: Vec<Vec3>,
     depth: Vec<f32>,
     visibility: Vec<u32>,
+    /// Per tile, a clear that its pixels do not show yet.
+    pending: Vec<Option<Clear>>,
+}
+
+/// The colours of one tile, as [`Framebuffer::tile_colors`] reads them.
+#[derive(Clone, Copy, Debug)]
+pub enum TileColors<'a> {
+    /// Every pixel has this colour (a pending clear).
+    Uniform(Vec3),
+    /// `size²` colours, row-major inside the tile.
+    Stored(&'a [Vec3]),
 }
 
 /// One pixel, borrowed for writing.
@@ -87,6 +102,8 @@ pub struct Tile<'a> {
     pub depth: &'a mut [f32],
     /// Visibility, `size × size`, row-major inside the tile.
     pub visibility: &'a mut [u32],
+    /// A clear that the pixels do not show yet.
+    pending: &'a mut Option<Clear>,
 }
 
 impl Tile<'_> {
@@ -107,17 +124,30 @@ impl Tile<'_> {
 
     /// Writes the clear values into every pixel of the tile, and forgets its visibility.
     pub fn clear(&mut self, clear: Clear) {
+        *self.pending = None;
         self.color.fill(clear.color);
         self.clear_visibility(Some(clear.depth));
     }
 
-    /// Forgets which triangles covered the tile and, if given, clears its depth; the colour
-    /// stays (deferred shading writes every pixel anyway).
+    /// Clears the tile without touching its pixels: readers see `clear` until the tile is
+    /// drawn into.
+    pub fn clear_lazily(&mut self, clear: Clear) {
+        *self.pending = Some(clear);
+    }
+
+    /// Forgets which triangles covered the tile and, if given, clears its depth; the colour is
+    /// left to deferred shading, which writes every pixel. A pending clear is dropped when a
+    /// depth is given and written out otherwise, so the pixels are ready to draw into.
     pub fn clear_visibility(&mut self, depth: Option<f32>) {
-        self.visibility.fill(NO_TRIANGLE);
-        if let Some(depth) = depth {
-            self.depth.fill(depth);
+        match (self.pending.take(), depth) {
+            (Some(pending), None) => {
+                self.color.fill(pending.color);
+                self.depth.fill(pending.depth);
+            }
+            (_, Some(depth)) => self.depth.fill(depth),
+            (None, None) => {}
         }
+        self.visibility.fill(NO_TRIANGLE);
     }
 }
 
@@ -157,6 +187,7 @@ impl Framebuffer {
             color: vec![Clear::BLACK.color; len],
             depth: vec![Clear::BLACK.depth; len],
             visibility: vec![NO_TRIANGLE; len],
+            pending: vec![None; (tiles_x * tiles_y) as usize],
         })
     }
 
@@ -196,9 +227,9 @@ impl Framebuffer {
         PixelRect { x0: 0, y0: 0, x1: self.width, y1: self.height }
     }
 
-    /// Writes the clear values into every pixel.
+    /// Clears every pixel (lazily: see the module documentation).
     pub fn clear(&mut self, clear: Clear) {
-        self.tiles_mut().for_each(|mut tile| tile.clear(clear));
+        self.pending.fill(Some(clear));
     }
 
     /// Every tile, as disjoint mutable borrows, in row-major tile order.
@@ -207,18 +238,22 @@ impl Framebuffer {
         let image = self.rect();
         let block = (size * size) as usize;
         let planes = self.color.par_chunks_mut(block).zip(self.depth.par_chunks_mut(block));
-        let tiles = planes.zip(self.visibility.par_chunks_mut(block)).enumerate();
-        tiles.map(move |(index, ((color, depth), visibility))| {
-            Tile { index, rect: tile_rect(index, size, tiles_x, image), size, color, depth, visibility }
+        let planes = planes.zip(self.visibility.par_chunks_mut(block)).zip(self.pending.par_iter_mut());
+        planes.enumerate().map(move |(index, (((color, depth), visibility), pending))| {
+            let rect = tile_rect(index, size, tiles_x, image);
+            Tile { index, rect, size, color, depth, visibility, pending }
         })
     }
 
-    /// The colours of tile `index` (`tile_size²`, row-major inside the tile) and the pixels of
-    /// the image it holds.
+    /// The colours of tile `index` and the pixels of the image it holds.
     #[must_use]
-    pub fn tile_colors(&self, index: usize) -> (PixelRect, &[Vec3]) {
+    pub fn tile_colors(&self, index: usize) -> (PixelRect, TileColors<'_>) {
         let block = (self.tile_size * self.tile_size) as usize;
-        (tile_rect(index, self.tile_size, self.tiles_x, self.rect()), &self.color[index * block..][..block])
+        let colors = match self.pending[index] {
+            Some(clear) => TileColors::Uniform(clear.color),
+            None => TileColors::Stored(&self.color[index * block..][..block]),
+        };
+        (tile_rect(index, self.tile_size, self.tiles_x, self.rect()), colors)
     }
 
     /// The colour of pixel `(x, y)`.
@@ -227,7 +262,8 @@ impl Framebuffer {
     /// If the pixel is outside the image.
     #[must_use]
     pub fn color(&self, x: u32, y: u32) -> Vec3 {
-        self.color[self.offset(x, y)]
+        let (tile, i) = self.offset(x, y);
+        self.pending[tile].map_or(self.color[i], |clear| clear.color)
     }
 
     /// The depth of pixel `(x, y)`.
@@ -236,20 +272,24 @@ impl Framebuffer {
     /// If the pixel is outside the image.
     #[must_use]
     pub fn depth(&self, x: u32, y: u32) -> f32 {
-        self.depth[self.offset(x, y)]
+        let (tile, i) = self.offset(x, y);
+        self.pending[tile].map_or(self.depth[i], |clear| clear.depth)
     }
 
-    /// Pixel `(x, y)` for writing (the reference rasterizer's access).
+    /// Pixel `(x, y)` for writing (the reference rasterizer's access), in a tile without a
+    /// pending clear.
     pub(crate) fn pixel_mut(&mut self, x: u32, y: u32) -> PixelMut<'_> {
-        let i = self.offset(x, y);
+        let (tile, i) = self.offset(x, y);
+        debug_assert!(self.pending[tile].is_none(), "drawing into a tile with a pending clear");
         PixelMut { color: &mut self.color[i], depth: &mut self.depth[i], visibility: &mut self.visibility[i] }
     }
 
-    fn offset(&self, x: u32, y: u32) -> usize {
+    /// The tile that holds pixel `(x, y)` and the pixel's storage index.
+    fn offset(&self, x: u32, y: u32) -> (usize, usize) {
         assert!(x < self.width && y < self.height, "pixel ({x}, {y}) outside {}×{}", self.width, self.height);
         let s = self.tile_size;
         let tile = (y / s * self.tiles_x + x / s) as usize;
-        tile * (s * s) as usize + ((y % s) * s + x % s) as usize
+        (tile, tile * (s * s) as usize + ((y % s) * s + x % s) as usize)
     }
 }
 

@@ -13,7 +13,7 @@ use crate::setup::TriangleSetup;
 
 /// Calls `covered(x, y, e)` for every pixel centre in `rect` that `tri` covers.
 #[inline]
-pub fn rasterize<V>(tri: &TriangleSetup<V>, rect: PixelRect, mut covered: impl FnMut(u32, u32, [i64; 3])) {
+pub fn rasterize(tri: &TriangleSetup, rect: PixelRect, mut covered: impl FnMut(u32, u32, [i64; 3])) {
     let Some(rect) = tri.bbox.intersect(rect) else { return };
     let edges = tri.edges();
     let [e0, e1, e2] = edges;

@@ -24,9 +24,9 @@ fn nudged_orient2d(a: FixedPoint, b: FixedPoint, p: FixedPoint) -> i128 {
 
 /// The edge values at the centre of pixel `(x, y)` if `tri` covers it.
 #[must_use]
-pub fn coverage<V>(tri: &TriangleSetup<V>, x: u32, y: u32) -> Option<[i64; 3]> {
+pub fn coverage(tri: &TriangleSetup, x: u32, y: u32) -> Option<[i64; 3]> {
     let p = [pixel_centre(i64::from(x)), pixel_centre(i64::from(y))];
-    let edge = |i: usize| (tri.vertices[(i + 1) % 3], tri.vertices[(i + 2) % 3]);
+    let edge = |i: usize| (tri.vertex((i + 1) % 3), tri.vertex((i + 2) % 3));
     let inside = (0..3).all(|i| {
         let (a, b) = edge(i);
         nudged_orient2d(a, b, p) > 0
@@ -36,7 +36,7 @@ pub fn coverage<V>(tri: &TriangleSetup<V>, x: u32, y: u32) -> Option<[i64; 3]> {
 
 /// Calls `covered(x, y, e)` for every pixel centre of the image that `tri` covers, testing
 /// every pixel of its bounding box.
-pub fn rasterize<V>(tri: &TriangleSetup<V>, mut covered: impl FnMut(u32, u32, [i64; 3])) {
+pub fn rasterize(tri: &TriangleSetup, mut covered: impl FnMut(u32, u32, [i64; 3])) {
     for y in tri.bbox.y0..tri.bbox.y1 {
         for x in tri.bbox.x0..tri.bbox.x1 {
             if let Some(e) = coverage(tri, x, y) {

@@ -7,7 +7,7 @@
 use glam::Vec3;
 use rayon::prelude::*;
 
-use crate::framebuffer::Framebuffer;
+use crate::framebuffer::{Framebuffer, TileColors};
 
 /// How linear colours are encoded in the 8-bit output.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
@@ -67,11 +67,19 @@ pub fn to_rgb8(framebuffer: &Framebuffer, encoding: Encoding, out: &mut Vec<u8>)
     out.par_chunks_mut(width * 3 * size).enumerate().for_each(|(band, rows)| {
         for tile in band * tiles_x..(band + 1) * tiles_x {
             let (rect, colors) = framebuffer.tile_colors(tile);
-            let (x0, w) = (rect.x0 as usize, (rect.x1 - rect.x0) as usize);
-            for (ty, src) in colors.chunks_exact(size).take((rect.y1 - rect.y0) as usize).enumerate() {
-                let dst = &mut rows[(ty * width + x0) * 3..][..w * 3];
-                for (px, &c) in dst.chunks_exact_mut(3).zip(&src[..w]) {
-                    px.copy_from_slice(&encode(c, encoding));
+            let (x0, w, h) = (rect.x0 as usize, (rect.x1 - rect.x0) as usize, (rect.y1 - rect.y0) as usize);
+            let dst_rows = (0..h).map(|ty| (ty * width + x0) * 3).map(|start| start..start + w * 3);
+            match colors {
+                TileColors::Uniform(color) => {
+                    let rgb = encode(color, encoding);
+                    dst_rows.for_each(|r| rows[r].chunks_exact_mut(3).for_each(|px| px.copy_from_slice(&rgb)));
+                }
+                TileColors::Stored(colors) => {
+                    for (r, src) in dst_rows.zip(colors.chunks_exact(size)) {
+                        for (px, &c) in rows[r].chunks_exact_mut(3).zip(&src[..w]) {
+                            px.copy_from_slice(&encode(c, encoding));
+                        }
+                    }
                 }
             }
         }

@@ -2,8 +2,9 @@
 //! point, face culling, and the edge functions and interpolation data the rasterizer uses.
 //!
 //! In: a clipped primitive — a triangle, or the convex polygon clipping left of one — as
-//! clip-space vertices. Out: [`TriangleSetup`]s, none for a primitive that is culled, has
-//! zero area after snapping, or covers no pixel centre.
+//! clip-space vertices. Out: [`TriangleSetup`]s (coverage and depth, for the rasterizer)
+//! with their [`Interpolants`] (for fragment shading) — none for a primitive that is culled,
+//! has zero area after snapping, or covers no pixel centre.
 //!
 //! Raster space is window space with y pointing down: `x = (x_ndc + 1) · width/2`,
 //! `y = (1 − y_ndc) · height/2`, so row 0 is the top of the image and a triangle that is
@@ -67,20 +68,28 @@ impl Edge {
     }
 }
 
-/// Everything the rasterizer and fragment stage need to know about one triangle.
+/// What rasterization needs of a triangle: its coverage and depth.
 ///
-/// Edge `i` ([`TriangleSetup::edges`]) is the edge opposite vertex `i`, so `E_i / area` is
-/// vertex `i`'s screen-space barycentric coordinate.
-#[derive(Clone, Copy, Debug)]
-pub struct TriangleSetup<V> {
-    /// The snapped vertices, in positive (clockwise-as-displayed) order.
-    pub vertices: [FixedPoint; 3],
+/// Kept small (56 bytes) because the raster stage reads one for every (triangle, tile) pair,
+/// long after setup wrote it; what only shading needs is in [`Interpolants`]. Edge `i`
+/// ([`TriangleSetup::edges`]) is the edge opposite vertex `i`, so `E_i / area` is vertex
+/// `i`'s screen-space barycentric coordinate.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct TriangleSetup {
+    /// The snapped vertices, in positive (clockwise-as-displayed) order; each coordinate is
+    /// below `2^23` in magnitude (the fixed-point budget), so `i32` holds it.
+    pub vertices: [[i32; 2]; 3],
     /// The pixels whose centres can be covered, clamped to the viewport; never empty.
     pub bbox: PixelRect,
     /// `1 / (2 · area)` in sub-pixel² units, to turn edge values into barycentrics.
     pub inv_area: f32,
     /// Window depth of each vertex, in [0, 1].
     pub depth: [f32; 3],
+}
+
+/// What fragment shading needs of a triangle, read only for triangles that some pixel shows.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Interpolants<V> {
     /// `1 / w_clip` of each vertex, for perspective-correct weights.
     pub inv_w: [f32; 3],
     /// The vertices' varyings.
@@ -91,14 +100,56 @@ pub struct TriangleSetup<V> {
     pub draw: u32,
 }
 
-impl<V> TriangleSetup<V> {
+/// Set-up triangles in drawing order, each with its interpolants at the same index.
+#[derive(Clone, Debug)]
+pub struct SetUp<V> {
+    /// Coverage and depth.
+    pub triangles: Vec<TriangleSetup>,
+    /// Interpolation data.
+    pub interpolants: Vec<Interpolants<V>>,
+}
+
+impl<V> Default for SetUp<V> {
+    fn default() -> Self {
+        Self { triangles: Vec::new(), interpolants: Vec::new() }
+    }
+}
+
+impl<V> SetUp<V> {
+    /// No triangles, keeping the allocations.
+    pub fn clear(&mut self) {
+        self.triangles.clear();
+        self.interpolants.clear();
+    }
+
+    /// The number of triangles.
+    #[must_use]
+    pub fn len(&self) -> usize {
+        self.triangles.len()
+    }
+
+    /// Whether there are none.
+    #[must_use]
+    pub fn is_empty(&self) -> bool {
+        self.triangles.is_empty()
+    }
+}
+
+impl TriangleSetup {
+    /// Vertex `i` in sub-pixel fixed point.
+    #[inline]
+    #[must_use]
+    pub fn vertex(&self, i: usize) -> FixedPoint {
+        self.vertices[i].map(i64::from)
+    }
+
     /// The three edge functions, edge `i` opposite vertex `i`. They are derived when needed
     /// rather than stored: a few integer operations are cheaper than carrying 96 more bytes
     /// per triangle through binning.
     #[inline]
     #[must_use]
     pub fn edges(&self) -> [Edge; 3] {
-        let v = &self.vertices;
+        let v = [self.vertex(0), self.vertex(1), self.vertex(2)];
         [Edge::new(v[1], v[2]), Edge::new(v[2], v[0]), Edge::new(v[0], v[1])]
     }
 
@@ -115,7 +166,9 @@ impl<V> TriangleSetup<V> {
     pub fn depth_at(&self, b: [f32; 3]) -> f32 {
         self.depth[0] * b[0] + self.depth[1] * b[1] + self.depth[2] * b[2]
     }
+}
 
+impl<V> Interpolants<V> {
     /// Perspective-correct weights: screen-space barycentrics divided by `w`, renormalised.
     #[inline]
     #[must_use]
@@ -185,7 +238,7 @@ pub fn setup_polygon<V: Varyings>(
     viewport: PixelRect,
     cull: CullMode,
     draw: u32,
-    out: &mut Vec<TriangleSetup<V>>,
+    out: &mut SetUp<V>,
 ) {
     debug_assert!((3..=MAX_POLYGON).contains(&polygon.len()));
     debug_assert_eq!((viewport.x0, viewport.y0), (0, 0));
@@ -198,7 +251,7 @@ pub fn setup_polygon<V: Varyings>(
         let tri = [a, b, c];
         let area = orient2d(tri[0].position, tri[1].position, tri[2].position);
         if let Some(front_facing) = facing(area, cull) {
-            out.extend(setup_triangle(tri, front_facing, viewport, draw));
+            setup_triangle(tri, front_facing, viewport, draw, out);
         }
         return;
     }
@@ -212,7 +265,7 @@ pub fn setup_polygon<V: Varyings>(
     let fan = || (1..window.len() - 1).map(|i| [window[0], window[i], window[i + 1]]);
     let area: i64 = fan().map(|[a, b, c]| orient2d(a.position, b.position, c.position)).sum();
     if let Some(front_facing) = facing(area, cull) {
-        out.extend(fan().filter_map(|tri| setup_triangle(tri, front_facing, viewport, draw)));
+        fan().for_each(|tri| setup_triangle(tri, front_facing, viewport, draw, out));
     }
 }
 
@@ -223,32 +276,32 @@ fn facing(area: i64, cull: CullMode) -> Option<bool> {
     (area != 0 && cull.keeps(front_facing)).then_some(front_facing)
 }
 
-/// Sets up one triangle of a primitive that faces `front_facing`; `None` if its own snapped
-/// area is zero or disagrees with that facing, or if it covers no pixel centre.
-#[must_use]
+/// Sets up one triangle of a primitive that faces `front_facing` into `out`, unless its own
+/// snapped area is zero or disagrees with that facing, or it covers no pixel centre.
 fn setup_triangle<V: Varyings>(
     tri: [WindowVertex<V>; 3],
     front_facing: bool,
     viewport: PixelRect,
     draw: u32,
-) -> Option<TriangleSetup<V>> {
+    out: &mut SetUp<V>,
+) {
     // Rasterize in positive order; swapping two vertices keeps each one's attributes.
     let tri = if front_facing { [tri[0], tri[2], tri[1]] } else { tri };
     let vertices = tri.map(|v| v.position);
     let area = orient2d(vertices[0], vertices[1], vertices[2]);
     if area <= 0 {
-        return None;
+        return;
     }
-    Some(TriangleSetup {
-        vertices,
-        bbox: pixel_bounds(&vertices, viewport)?,
-        inv_area: 1.0 / area as f32,
-        depth: tri.map(|v| v.depth),
+    let Some(bbox) = pixel_bounds(&vertices, viewport) else { return };
+    // Snapped coordinates are inside the budget (|X| < 2^23), so they fit i32.
+    let vertices = vertices.map(|v| v.map(|c| c as i32));
+    out.triangles.push(TriangleSetup { vertices, bbox, inv_area: 1.0 / area as f32, depth: tri.map(|v| v.depth) });
+    out.interpolants.push(Interpolants {
         inv_w: tri.map(|v| v.inv_w),
         varyings: tri.map(|v| v.varyings),
         front_facing,
         draw,
-    })
+    });
 }
 
 #[cfg(test)]
@@ -264,37 +317,37 @@ mod tests {
 
     const VIEWPORT: PixelRect = PixelRect { x0: 0, y0: 0, x1: 8, y1: 8 };
 
-    fn setup_all(polygon: &[ClipVertex<()>], cull: CullMode) -> Vec<TriangleSetup<()>> {
-        let mut out = Vec::new();
+    fn setup_all(polygon: &[ClipVertex<()>], cull: CullMode) -> SetUp<()> {
+        let mut out = SetUp::default();
         setup_polygon(polygon, VIEWPORT, cull, 0, &mut out);
         out
     }
 
-    /// The one triangle a triangle sets up into, if any.
-    fn setup_one(tri: [ClipVertex<()>; 3], cull: CullMode) -> Option<TriangleSetup<()>> {
+    /// The one triangle a triangle sets up into, if any, and whether it is front-facing.
+    fn setup_one(tri: [ClipVertex<()>; 3], cull: CullMode) -> Option<(TriangleSetup, bool)> {
         let out = setup_all(&tri, cull);
         assert!(out.len() <= 1);
-        out.first().copied()
+        out.triangles.first().map(|&t| (t, out.interpolants[0].front_facing))
     }
 
     #[test]
     fn counter_clockwise_in_window_space_is_front_facing() {
         let ccw = [clip(-1.0, -1.0), clip(1.0, -1.0), clip(-1.0, 1.0)];
-        assert!(setup_one(ccw, CullMode::None).unwrap().front_facing);
+        assert!(setup_one(ccw, CullMode::None).unwrap().1);
         assert!(setup_one(ccw, CullMode::Front).is_none());
         assert!(setup_one(ccw, CullMode::Back).is_some());
         let cw = [clip(-1.0, -1.0), clip(-1.0, 1.0), clip(1.0, -1.0)];
-        assert!(!setup_one(cw, CullMode::None).unwrap().front_facing);
+        assert!(!setup_one(cw, CullMode::None).unwrap().1);
         assert!(setup_one(cw, CullMode::Back).is_none());
     }
 
     #[test]
     fn edge_functions_are_positive_inside_and_match_orient2d() {
         let tri = [clip(-0.9, -0.8), clip(0.7, -0.2), clip(-0.1, 0.9)];
-        let s = setup_one(tri, CullMode::None).unwrap();
+        let (s, _) = setup_one(tri, CullMode::None).unwrap();
         for (i, e) in s.edges().iter().enumerate() {
-            let (a, b) = (s.vertices[(i + 1) % 3], s.vertices[(i + 2) % 3]);
-            assert!(e.at(s.vertices[i][0], s.vertices[i][1]) > 0);
+            let (a, b) = (s.vertex((i + 1) % 3), s.vertex((i + 2) % 3));
+            assert!(e.at(s.vertex(i)[0], s.vertex(i)[1]) > 0);
             for p in [[0, 0], [1000, -77], [pixel_centre(3), pixel_centre(5)]] {
                 assert_eq!(e.at(p[0], p[1]), orient2d(a, b, p));
             }
@@ -304,8 +357,9 @@ mod tests {
     #[test]
     fn barycentrics_reproduce_the_vertices() {
         let tri = [clip(-0.9, -0.8), clip(0.7, -0.2), clip(-0.1, 0.9)];
-        let s = setup_one(tri, CullMode::None).unwrap();
-        for (i, v) in s.vertices.iter().enumerate() {
+        let (s, _) = setup_one(tri, CullMode::None).unwrap();
+        for i in 0..3 {
+            let v = s.vertex(i);
             let b = s.barycentrics(s.edges().map(|e| e.at(v[0], v[1])));
             for (j, bj) in b.iter().enumerate() {
                 assert!((bj - f32::from(u8::from(i == j))).abs() < 1e-6, "{b:?}");
@@ -329,7 +383,7 @@ mod tests {
         let quad = [clip(-1.0, -1.0), clip(1.0, -1.0), clip(1.0, 1.0), clip(0.5, 0.49)];
         let out = setup_all(&quad, CullMode::None);
         assert_eq!(out.len(), 1);
-        assert!(out[0].front_facing);
+        assert!(out.interpolants[0].front_facing);
         assert!(setup_all(&quad, CullMode::Front).is_empty(), "the whole polygon is culled as front-facing");
     }
 }

@@ -14,7 +14,7 @@ use proptest::{array, sample};
 use zpipe::clip::{self, Classification, ClipVolume, clip_triangle};
 use zpipe::fixed::{MAX_COORD_PX, SUBPIXEL_BITS};
 use zpipe::framebuffer::PixelRect;
-use zpipe::setup::{TriangleSetup, setup_polygon};
+use zpipe::setup::{SetUp, TriangleSetup, setup_polygon};
 use zpipe::{Camera, ClipVertex, CullMode, RasterState, Rasterizer};
 
 /// How far a pixel centre may lie from an edge of the exact projection and still be
@@ -416,10 +416,10 @@ fn clipping_degenerate_finite_triangles_does_not_panic() {
 
 /// What triangle processing hands the rasterizer for one triangle: the triangle clipped, the
 /// polygon fanned from its first vertex and every part set up, as the draw call does.
-fn set_up_triangles(triangle: &ClipTriangle, (width, height): (u32, u32)) -> Vec<TriangleSetup<()>> {
+fn set_up_triangles(triangle: &ClipTriangle, (width, height): (u32, u32)) -> Vec<TriangleSetup> {
     let vertices = triangle.map(|position| ClipVertex { position, varyings: () });
     let viewport = PixelRect { x0: 0, y0: 0, x1: width, y1: height };
-    let mut out = Vec::new();
+    let mut out = SetUp::default();
     let volume = ClipVolume::new(width, height);
     match clip::classify(&volume, &vertices) {
         Classification::Outside => {}
@@ -430,7 +430,7 @@ fn set_up_triangles(triangle: &ClipTriangle, (width, height): (u32, u32)) -> Vec
             }
         }
     }
-    out
+    out.triangles
 }
 
 /// The fixed-point overflow budget (`fixed.rs`) rests on every snapped coordinate lying
@@ -439,7 +439,7 @@ fn assert_inside_fixed_point_budget(triangle: &ClipTriangle, size: (u32, u32)) {
     let limit = MAX_COORD_PX << SUBPIXEL_BITS;
     for setup in set_up_triangles(triangle, size) {
         assert!(
-            setup.vertices.iter().flatten().all(|c| c.abs() < limit),
+            setup.vertices.iter().flatten().all(|&c| i64::from(c).abs() < limit),
             "{triangle:?} in {size:?} was set up with sub-pixel vertices {:?}",
             setup.vertices
         );
