@@ -116,7 +116,7 @@ pub fn shade_tile<'t, S: Shader + 't>(
             let e = tri.edges().map(|edge| edge.at(pixel_centre(i64::from(x)), pixel_centre(i64::from(y))));
             let fragment = fragment_at((tri, attrs), e, (x, y));
             let draw = attrs.draw;
-            let b = batch.get_or_insert_with(|| Batch { draw, fragments: [fragment; LANES], offsets: [0; LANES], len: 0 });
+            let b = batch.get_or_insert(Batch { draw, fragments: [fragment; LANES], offsets: [0; LANES], len: 0 });
             if b.draw != draw || b.len == LANES {
                 flush(b, tile.color);
                 b.draw = draw;

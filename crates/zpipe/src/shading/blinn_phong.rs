@@ -79,8 +79,8 @@ impl Surface for BlinnPhong {
             if self.ambient_per_light {
                 color = color + ambient;
             }
-            color = color + kd.mul(received).scale(n.dot(l).max(R::splat(0.0)));
-            color = color + ks.mul(received).scale(pow(n.dot(h).max(R::splat(0.0)), shininess));
+            color = color + (kd * received).scale(n.dot(l).max(R::splat(0.0)));
+            color = color + (ks * received).scale(pow(n.dot(h).max(R::splat(0.0)), shininess));
         }
         color
     }

@@ -14,8 +14,8 @@
 //! its own monomorphised pipeline.
 
 mod blinn_phong;
-pub mod real;
 mod debug;
+pub mod real;
 
 use glam::{Mat3, Mat4, Vec3};
 use wide::f32x8;

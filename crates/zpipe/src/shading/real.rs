@@ -15,7 +15,9 @@ use wide::{f32x8, i32x8};
 pub const LANES: usize = 8;
 
 /// A number, or several processed in lock step.
-pub trait Real: Copy + Add<Output = Self> + Sub<Output = Self> + Mul<Output = Self> + std::ops::Div<Output = Self> {
+pub trait Real:
+    Copy + Add<Output = Self> + Sub<Output = Self> + Mul<Output = Self> + std::ops::Div<Output = Self>
+{
     /// Every lane `x`.
     fn splat(x: f32) -> Self;
     /// The square root, exactly rounded.
@@ -207,13 +209,6 @@ impl<R: Real> V3<R> {
         Self { x: self.x * s, y: self.y * s, z: self.z * s }
     }
 
-    /// Component-wise product.
-    #[inline]
-    #[must_use]
-    pub fn mul(self, o: Self) -> Self {
-        Self { x: self.x * o.x, y: self.y * o.y, z: self.z * o.z }
-    }
-
     /// Every component clamped to [0, 1].
     #[inline]
     #[must_use]
@@ -235,6 +230,15 @@ impl<R: Real> Sub for V3<R> {
     #[inline]
     fn sub(self, o: Self) -> Self {
         Self { x: self.x - o.x, y: self.y - o.y, z: self.z - o.z }
+    }
+}
+
+/// Component-wise product (colour times colour), as `glam`'s `Vec3 * Vec3`.
+impl<R: Real> Mul for V3<R> {
+    type Output = Self;
+    #[inline]
+    fn mul(self, o: Self) -> Self {
+        Self { x: self.x * o.x, y: self.y * o.y, z: self.z * o.z }
     }
 }
 
@@ -290,7 +294,7 @@ mod tests {
 
     #[test]
     fn every_lane_has_the_bits_of_the_scalar_result() {
-        let xs: [f32; LANES] = [0.0, 1e-30, 0.3, 0.55, 0.7071, 0.9, 0.999_99, 1.0];
+        let xs: [f32; LANES] = [0.0, 1e-30, 0.3, 0.55, 0.7, 0.9, 0.999_99, 1.0];
         let wide_pow = pow(f32x8::from(xs), f32x8::splat(150.0));
         let wide_log = log2(f32x8::from(xs.map(|x| x + 0.5)));
         let wide_exp = exp2(f32x8::from(xs.map(|x| x * 40.0 - 30.0)));
