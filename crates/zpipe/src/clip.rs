@@ -54,7 +54,18 @@ impl ClipVolume {
     pub fn outcode(&self, p: Vec4) -> u8 {
         self.distances(p).iter().enumerate().fold(0, |code, (i, &d)| code | (u8::from(d.is_nan() || d < 0.0) << i))
     }
+
+    /// The [`ClipVolume::outcode`], plus [`NOT_FINITE`] for a position that is not finite:
+    /// 0 exactly for the vertices [`classify`] counts as inside.
+    #[inline]
+    #[must_use]
+    pub fn code(&self, p: Vec4) -> u8 {
+        self.outcode(p) | if p.is_finite() { 0 } else { NOT_FINITE }
+    }
 }
+
+/// The bit of [`ClipVolume::code`] for a position with a NaN or infinite coordinate.
+pub const NOT_FINITE: u8 = 1 << PLANES;
 
 /// Where a triangle lies relative to the clip volume.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]

@@ -1,161 +1,35 @@
 //! The draw call: a render pass, run through the stages in pipeline order.
 //!
 //! ```text
-//! vertex::process      Draw.vertices  → ClipVertex         (per vertex, parallel)
-//! assemble + clip      [ClipVertex; 3] → Clipped            (per triangle, parallel chunks)
-//! setup                Clipped        → TriangleSetup       (divide, viewport, snap, cull)
-//! bin                  TriangleSetup  → Bins                (per chunk)
-//! raster + fragment    Bins           → Framebuffer tiles   (per tile, parallel)
+//! vertex::process    Draw.vertices            → ShadedVertices  (per vertex, parallel)
+//! assemble           [u32; 3] indices         → [ScreenVertex; 3], or [ClipVertex; 3]
+//! clip               [ClipVertex; 3]          → Polygon          (only where a vertex is outside)
+//! setup              screen vertices, Polygon → SetUp            (cull, snap, edges, Source)
+//! bin                TriangleSetup            → Bins             (per chunk)
+//! raster + fragment  Bins                     → Framebuffer tiles (per tile, parallel)
 //! ```
 //!
 //! Work is split into chunks of triangles and tiles of pixels; chunks are concatenated in
 //! order and each tile walks them in order, so every pixel sees its fragments in drawing
 //! order whatever the thread count or tile size.
 
-use std::time::{Duration, Instant};
+use std::time::Instant;
 
 use rayon::prelude::*;
 
 use crate::Error;
 use crate::bin::{Bins, TileGrid};
 use crate::clip::{Classification, ClipVolume, classify, clip_triangle};
-use crate::fragment::Shadeable;
-use crate::framebuffer::{Framebuffer, PixelMut, PixelRect, Tile};
-use crate::setup::{SetUp, setup_polygon};
+use crate::framebuffer::{Framebuffer, PixelMut, Tile};
+pub use crate::pass::{Draw, Order, Pass, PassStats, TriangleRef, VertexBuffer};
+use crate::setup::{Interpolants, SetUp, Source, TriangleSetup, positive_order, setup_mesh_triangle, setup_polygon};
 use crate::shader::{ClipVertex, Shader, Varyings};
-use crate::state::{Clear, CullMode, DepthMode, RasterState};
+use crate::state::{Clear, CullMode, DepthMode};
+use crate::vertex::{Screen, Shaded, ShadedVertices};
 use crate::{fragment, raster, raster_ref, vertex};
 
 /// Triangles per unit of parallel triangle processing.
 const TRIANGLES_PER_CHUNK: usize = 2048;
-
-/// Vertices and the triangles that index them: the input of vertex processing.
-#[derive(Clone, Debug, PartialEq)]
-pub struct VertexBuffer<T> {
-    vertices: Vec<T>,
-    triangles: Vec<[u32; 3]>,
-}
-
-impl<T> VertexBuffer<T> {
-    /// A vertex buffer of `triangles`, three indices into `vertices` each.
-    ///
-    /// # Errors
-    /// [`Error::VertexIndex`] if a triangle refers past the end of `vertices`.
-    pub fn new(vertices: Vec<T>, triangles: Vec<[u32; 3]>) -> Result<Self, Error> {
-        let len = vertices.len();
-        let bad =
-            triangles.iter().enumerate().find_map(|(t, tri)| tri.iter().find(|&&i| i as usize >= len).map(|&i| (t, i)));
-        match bad {
-            Some((triangle, index)) => Err(Error::VertexIndex { triangle, index, len }),
-            None => Ok(Self { vertices, triangles }),
-        }
-    }
-
-    /// The vertices.
-    #[must_use]
-    pub fn vertices(&self) -> &[T] {
-        &self.vertices
-    }
-
-    /// The triangles, as indices into [`VertexBuffer::vertices`].
-    #[must_use]
-    pub fn triangles(&self) -> &[[u32; 3]] {
-        &self.triangles
-    }
-}
-
-/// One vertex buffer drawn with one shader.
-pub struct Draw<'a, S: Shader> {
-    shader: &'a S,
-    vertices: &'a [S::Vertex],
-    triangles: &'a [[u32; 3]],
-}
-
-impl<S: Shader> Clone for Draw<'_, S> {
-    fn clone(&self) -> Self {
-        *self
-    }
-}
-
-impl<S: Shader> Copy for Draw<'_, S> {}
-
-impl<'a, S: Shader> Draw<'a, S> {
-    /// A draw of `buffer`'s triangles with `shader`.
-    #[must_use]
-    pub fn new(shader: &'a S, buffer: &'a VertexBuffer<S::Vertex>) -> Self {
-        Self { shader, vertices: &buffer.vertices, triangles: &buffer.triangles }
-    }
-
-    /// The number of triangles.
-    #[must_use]
-    pub fn triangle_count(&self) -> usize {
-        self.triangles.len()
-    }
-}
-
-/// One triangle of one draw of a pass.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub struct TriangleRef {
-    /// Index into the pass's draws.
-    pub draw: u32,
-    /// Index into that draw's triangles.
-    pub triangle: u32,
-}
-
-/// The order in which a pass submits its triangles.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Order<'a> {
-    /// Draws in order, each draw's triangles in order.
-    Submission,
-    /// Exactly these triangles in this order (the painter's algorithm sorts them).
-    Explicit(&'a [TriangleRef]),
-}
-
-/// A render pass: optionally clear, then draw.
-pub struct Pass<'a, S: Shader> {
-    /// The draws, all with shaders of one type.
-    pub draws: &'a [Draw<'a, S>],
-    /// Which of their triangles to submit, in which order.
-    pub order: Order<'a>,
-    /// Culling and depth.
-    pub state: RasterState,
-    /// Values written to every pixel first, if any.
-    pub clear: Option<Clear>,
-}
-
-impl<S: Shader> Pass<'_, S> {
-    fn validate(&self) -> Result<(), Error> {
-        let Order::Explicit(refs) = self.order else { return Ok(()) };
-        let valid = |r: &TriangleRef| {
-            self.draws.get(r.draw as usize).is_some_and(|d| (r.triangle as usize) < d.triangles.len())
-        };
-        match refs.iter().position(|r| !valid(r)) {
-            Some(index) => Err(Error::TriangleRef { index }),
-            None => Ok(()),
-        }
-    }
-}
-
-/// What one pass did, and how long each group of stages took.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
-pub struct PassStats {
-    /// Vertices shaded.
-    pub vertices: usize,
-    /// Triangles submitted.
-    pub triangles: usize,
-    /// Triangles left after clipping, culling and setup (a clipped triangle can become several).
-    pub set_up: usize,
-    /// (triangle, tile) pairs binned.
-    pub binned: usize,
-    /// Fragments that passed the depth test and were shaded.
-    pub fragments: u64,
-    /// Vertex processing.
-    pub vertex: Duration,
-    /// Primitive assembly, clipping, setup and binning.
-    pub triangle: Duration,
-    /// Clearing, rasterization and fragment processing.
-    pub raster: Duration,
-}
 
 /// Which rasterizer turns triangles into fragments.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
@@ -198,7 +72,7 @@ impl<V> Default for Chunk<V> {
 #[derive(Debug)]
 pub struct Pipeline<V> {
     rasterizer: Rasterizer,
-    shaded: Vec<Vec<ClipVertex<V>>>,
+    shaded: Vec<ShadedVertices<V>>,
     chunks: Vec<Chunk<V>>,
     active_chunks: usize,
 }
@@ -222,10 +96,11 @@ impl<V: Varyings> Pipeline<V> {
         pass.validate()?;
         let mut stats = PassStats::default();
         let start = Instant::now();
-        self.process_vertices(pass);
+        let screen = (&ClipVolume::new(target.width(), target.height()), target.rect());
+        self.process_vertices(pass, screen);
         let vertices_done = Instant::now();
         self.plan_chunks(pass);
-        self.process_triangles(pass, target.rect(), TileGrid::of(target));
+        self.process_triangles(pass, screen, TileGrid::of(target));
         let triangles_done = Instant::now();
         stats.fragments = self.rasterize(target, pass);
         stats.vertex = vertices_done - start;
@@ -247,13 +122,15 @@ impl<V: Varyings> Pipeline<V> {
         stats.binned = chunks.iter().map(|c| c.bins.len()).sum();
     }
 
-    /// Stage 1: shade every vertex of every draw once.
-    fn process_vertices<S: Shader<Varyings = V>>(&mut self, pass: &Pass<'_, S>) {
+    /// Stage 1: shade and project every vertex of every draw once.
+    fn process_vertices<S: Shader<Varyings = V>>(&mut self, pass: &Pass<'_, S>, screen: Screen<'_>) {
         if self.shaded.len() < pass.draws.len() {
-            self.shaded.resize_with(pass.draws.len(), Vec::new);
+            self.shaded.resize_with(pass.draws.len(), ShadedVertices::default);
         }
         for (draw, out) in pass.draws.iter().zip(&mut self.shaded) {
-            vertex::process(draw.shader, draw.vertices, out);
+            if vertex::worth_storing(draw.vertices.len(), draw.triangles.len()) {
+                vertex::process(draw.shader, draw.vertices, screen, out);
+            }
         }
     }
 
@@ -283,17 +160,23 @@ impl<V: Varyings> Pipeline<V> {
     }
 
     /// Stages 2 and 3: assemble, clip, set up and bin every triangle, chunks in parallel.
-    fn process_triangles<S: Shader<Varyings = V>>(&mut self, pass: &Pass<'_, S>, viewport: PixelRect, grid: TileGrid) {
-        let volume = ClipVolume::new(viewport.x1, viewport.y1);
+    fn process_triangles<S: Shader<Varyings = V>>(&mut self, pass: &Pass<'_, S>, screen: Screen<'_>, grid: TileGrid) {
         let cull = pass.state.cull;
-        let shaded = &self.shaded;
+        let stored = &self.shaded;
+        let shaded = |draw: u32| shaded(pass, stored, draw);
         self.chunks[..self.active_chunks].par_iter_mut().for_each(|chunk| {
             chunk.set_up.clear();
             let mut emit = |draw: u32, triangle: usize| {
-                let [a, b, c] = pass.draws[draw as usize].triangles[triangle];
-                let vertices = &shaded[draw as usize];
-                let tri = [vertices[a as usize], vertices[b as usize], vertices[c as usize]];
-                process_triangle(tri, &volume, viewport, cull, draw, &mut chunk.set_up);
+                // Explicit triples rather than `array::map`, which does not always inline.
+                let [a, b, c] = pass.draws[draw as usize].triangles[triangle].map(|i| i as usize);
+                let vertices = shaded(draw);
+                let s = [vertices.screen(a, screen), vertices.screen(b, screen), vertices.screen(c, screen)];
+                if s[0].code | s[1].code | s[2].code == 0 {
+                    setup_mesh_triangle(s, screen.1, cull, (draw, triangle as u32), &mut chunk.set_up);
+                } else {
+                    let tri = [vertices.clip(a), vertices.clip(b), vertices.clip(c)];
+                    clip_and_set_up(tri, screen, cull, draw, &mut chunk.set_up);
+                }
             };
             match (chunk.span, pass.order) {
                 (Span::Draw { draw, start, end }, _) => (start..end).for_each(|t| emit(draw, t)),
@@ -314,10 +197,14 @@ impl<V: Varyings> Pipeline<V> {
         let chunks = &self.chunks[..self.active_chunks];
         let depth = pass.state.depth;
         let shader = |draw: u32| pass.draws[draw as usize].shader;
+        let interpolants = |set_up: &SetUp<V>, t: usize| gather_interpolants(pass, |d| shaded(pass, &self.shaded, d), set_up, t);
         let triangle = |id: u32| {
             let (set_up, i) = (&chunks[(id >> ID_INDEX_BITS) as usize].set_up, (id & ID_INDEX_MASK) as usize);
-            (&set_up.triangles[i], &set_up.interpolants[i])
+            (&set_up.triangles[i], interpolants(set_up, i))
         };
+        // Shaders that may discard are shaded as their fragments arrive, so each triangle
+        // needs its interpolants first; the others only record visibility.
+        let forward = |set_up: &SetUp<V>, t: usize| S::DISCARDS.then(|| interpolants(set_up, t));
         let background = pass.clear.map(|c| c.color);
         match self.rasterizer {
             Rasterizer::Tiled => target
@@ -336,10 +223,10 @@ impl<V: Varyings> Pipeline<V> {
                     for (c, chunk) in chunks.iter().enumerate() {
                         for &t in chunk.bins.tile(index) {
                             let (t, rect) = (t as usize, tile.rect);
-                            let shadeable = (&chunk.set_up.triangles[t], &chunk.set_up.interpolants[t]);
-                            raster::rasterize(shadeable.0, rect, |x, y, e| {
-                                let pixel = tile.pixel_mut(x, y);
-                                shaded += fragment_op(shader, shadeable, e, (x, y), triangle_id(c, t), depth, pixel);
+                            let (tri, id, attrs) = (&chunk.set_up.triangles[t], triangle_id(c, t), forward(&chunk.set_up, t));
+                            let forward = attrs.as_ref().map(|a| (shader(a.draw), a));
+                            raster::rasterize(tri, rect, |x, y, e| {
+                                shaded += fragment_op(forward, tri, id, e, (x, y), depth, tile.pixel_mut(x, y));
                             });
                         }
                     }
@@ -350,10 +237,11 @@ impl<V: Varyings> Pipeline<V> {
                 target.tiles_mut().for_each(|mut tile| prepare_tile::<S>(&mut tile, pass.clear));
                 let mut shaded = 0;
                 for (c, chunk) in chunks.iter().enumerate() {
-                    for (t, shadeable) in chunk.set_up.triangles.iter().zip(&chunk.set_up.interpolants).enumerate() {
-                        raster_ref::rasterize(shadeable.0, |x, y, e| {
-                            let pixel = target.pixel_mut(x, y);
-                            shaded += fragment_op(shader, shadeable, e, (x, y), triangle_id(c, t), depth, pixel);
+                    for (t, tri) in chunk.set_up.triangles.iter().enumerate() {
+                        let (id, attrs) = (triangle_id(c, t), forward(&chunk.set_up, t));
+                        let forward = attrs.as_ref().map(|a| (shader(a.draw), a));
+                        raster_ref::rasterize(tri, |x, y, e| {
+                            shaded += fragment_op(forward, tri, id, e, (x, y), depth, target.pixel_mut(x, y));
                         });
                     }
                 }
@@ -362,6 +250,33 @@ impl<V: Varyings> Pipeline<V> {
                 }
                 target.tiles_mut().map(|mut tile| fragment::shade_tile(&mut tile, triangle, shader, background)).sum()
             }
+        }
+    }
+}
+
+/// Where draw `draw`'s shaded vertices are, given what the vertex stage stored.
+fn shaded<'a, S: Shader>(pass: &Pass<'a, S>, stored: &'a [ShadedVertices<S::Varyings>], draw: u32) -> Shaded<'a, S> {
+    let d = &pass.draws[draw as usize];
+    let stored = vertex::worth_storing(d.vertices.len(), d.triangles.len()).then(|| &stored[draw as usize]);
+    Shaded { shader: d.shader, vertices: d.vertices, stored }
+}
+
+/// The interpolants of set-up triangle `t`: stored with it, or gathered from the shaded
+/// vertices of the mesh triangle it is.
+fn gather_interpolants<'a, S: Shader + 'a>(
+    pass: &Pass<'_, S>,
+    shaded: impl Fn(u32) -> Shaded<'a, S>,
+    set_up: &SetUp<S::Varyings>,
+    t: usize,
+) -> Interpolants<S::Varyings> {
+    match set_up.sources[t] {
+        Source::Stored(i) => set_up.interpolants[i as usize],
+        Source::Mesh { draw, triangle, front_facing } => {
+            let vertices = shaded(draw);
+            let indices = pass.draws[draw as usize].triangles[triangle as usize].map(|i| i as usize);
+            let [a, b, c] = positive_order(indices, front_facing);
+            let [a, b, c] = [vertices.interpolated(a), vertices.interpolated(b), vertices.interpolated(c)];
+            Interpolants { inv_w: [a.0, b.0, c.0], varyings: [a.1, b.1, c.1], front_facing, draw }
         }
     }
 }
@@ -386,31 +301,32 @@ fn prepare_tile<S: Shader>(tile: &mut Tile<'_>, clear: Option<Clear>) {
     }
 }
 
-/// What a covered pixel does: shade now (shaders that may discard) or record visibility;
-/// returns the number of fragments shaded.
+/// What a covered pixel does: shade now (`forward`, for shaders that may discard) or record
+/// visibility; returns the number of fragments shaded.
 #[inline]
-fn fragment_op<'s, S: Shader + 's>(
-    shader: impl Fn(u32) -> &'s S,
-    triangle: Shadeable<'_, S::Varyings>,
+fn fragment_op<S: Shader>(
+    forward: Option<(&S, &Interpolants<S::Varyings>)>,
+    tri: &TriangleSetup,
+    id: u32,
     e: [i64; 3],
     xy: (u32, u32),
-    id: u32,
     depth: DepthMode,
     pixel: PixelMut<'_>,
 ) -> u64 {
-    if S::DISCARDS {
-        u64::from(fragment::shade_forward(shader(triangle.1.draw), triangle, e, xy, depth, pixel))
-    } else {
-        fragment::resolve_visibility(triangle.0, e, id, depth, pixel);
-        0
+    match forward {
+        Some((shader, attrs)) => u64::from(fragment::shade_forward(shader, (tri, attrs), e, xy, depth, pixel)),
+        None => {
+            fragment::resolve_visibility(tri, e, id, depth, pixel);
+            0
+        }
     }
 }
 
-/// Triangle processing for one assembled triangle: clip, then set up what survives.
-fn process_triangle<V: Varyings>(
+/// Triangle processing for a triangle with a vertex outside the clip volume (or without a
+/// window position): clip, then set up what survives.
+fn clip_and_set_up<V: Varyings>(
     tri: [ClipVertex<V>; 3],
-    volume: &ClipVolume,
-    viewport: PixelRect,
+    (volume, viewport): Screen<'_>,
     cull: CullMode,
     draw: u32,
     out: &mut SetUp<V>,

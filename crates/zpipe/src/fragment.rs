@@ -16,7 +16,7 @@ use glam::Vec3;
 
 use crate::fixed::pixel_centre;
 use crate::framebuffer::{NO_TRIANGLE, PixelMut, Tile};
-use crate::setup::{Interpolants, TriangleSetup};
+use crate::setup::{Edge, Interpolants, TriangleSetup};
 use crate::shader::{Fragment, Shader, Varyings};
 use crate::shading::real::LANES;
 use crate::state::DepthMode;
@@ -75,6 +75,21 @@ pub fn shade_forward<S: Shader>(
     true
 }
 
+/// The triangle a run of pixels shows, with what shading each of them needs.
+#[derive(Clone, Copy)]
+struct Visible<'t, V> {
+    id: u32,
+    tri: &'t TriangleSetup,
+    edges: [Edge; 3],
+    attrs: Interpolants<V>,
+}
+
+impl<'t, V: Varyings> Visible<'t, V> {
+    fn new(id: u32, (tri, attrs): (&'t TriangleSetup, Interpolants<V>)) -> Self {
+        Self { id, tri, edges: tri.edges(), attrs }
+    }
+}
+
 /// Fragments waiting to be shaded together: same draw, up to [`LANES`] of them.
 struct Batch<V> {
     draw: u32,
@@ -85,17 +100,19 @@ struct Batch<V> {
 
 /// Deferred shading of one tile: every pixel that shows a triangle gets the colour of that
 /// triangle's fragment there; every other pixel gets `background`, or keeps its colour when
-/// there is none. `triangle` finds a triangle by its visibility id and `shader` a draw's
-/// shader. Returns the number of fragments shaded.
+/// there is none. `triangle` finds a triangle and its interpolants by visibility id and
+/// `shader` a draw's shader. Returns the number of fragments shaded.
 pub fn shade_tile<'t, S: Shader + 't>(
     tile: &mut Tile<'_>,
-    triangle: impl Fn(u32) -> Shadeable<'t, S::Varyings>,
+    triangle: impl Fn(u32) -> (&'t TriangleSetup, Interpolants<S::Varyings>),
     shader: impl Fn(u32) -> &'t S,
     background: Option<Vec3>,
 ) -> u64 {
     let mut batch: Option<Batch<S::Varyings>> = None;
     let mut shaded = 0;
     let mut colors = [Vec3::ZERO; LANES];
+    // Neighbouring pixels mostly show the same triangle: look it up once per run.
+    let mut current: Option<Visible<'t, S::Varyings>> = None;
     let mut flush = |batch: &mut Batch<S::Varyings>, color: &mut [Vec3]| {
         shader(batch.draw).fragments(&batch.fragments[..batch.len], &mut colors[..batch.len]);
         batch.offsets[..batch.len].iter().zip(&colors).for_each(|(&i, &c)| color[i] = c);
@@ -112,10 +129,13 @@ pub fn shade_tile<'t, S: Shader + 't>(
                 }
                 continue;
             }
-            let (tri, attrs) = triangle(id);
-            let e = tri.edges().map(|edge| edge.at(pixel_centre(i64::from(x)), pixel_centre(i64::from(y))));
-            let fragment = fragment_at((tri, attrs), e, (x, y));
-            let draw = attrs.draw;
+            let v = match current {
+                Some(v) if v.id == id => v,
+                _ => *current.insert(Visible::new(id, triangle(id))),
+            };
+            let e = v.edges.map(|edge| edge.at(pixel_centre(i64::from(x)), pixel_centre(i64::from(y))));
+            let fragment = fragment_at((v.tri, &v.attrs), e, (x, y));
+            let draw = v.attrs.draw;
             let b = batch.get_or_insert(Batch { draw, fragments: [fragment; LANES], offsets: [0; LANES], len: 0 });
             if b.draw != draw || b.len == LANES {
                 flush(b, tile.color);

@@ -38,6 +38,7 @@ pub mod fragment;
 pub mod framebuffer;
 pub mod mesh;
 pub mod painter;
+pub mod pass;
 pub mod raster;
 pub mod raster_ref;
 mod render;

@@ -1,16 +1,20 @@
 //! Stage 2b, triangle setup: perspective divide, viewport transform, snapping to fixed
 //! point, face culling, and the edge functions and interpolation data the rasterizer uses.
 //!
-//! In: a clipped primitive — a triangle, or the convex polygon clipping left of one — as
-//! clip-space vertices. Out: [`TriangleSetup`]s (coverage and depth, for the rasterizer)
-//! with their [`Interpolants`] (for fragment shading) — none for a primitive that is culled,
-//! has zero area after snapping, or covers no pixel centre.
+//! In: a mesh triangle inside the clip volume, as three [`ScreenVertex`]es (each vertex
+//! projected once, in the vertex stage), or a clipped primitive — the convex polygon
+//! clipping left of a triangle — as clip-space vertices. Out: [`TriangleSetup`]s (coverage
+//! and depth, for the rasterizer), each with the [`Source`] of its [`Interpolants`] (for
+//! fragment shading) — none for a primitive that is culled, has zero area after snapping,
+//! or covers no pixel centre.
 //!
 //! Raster space is window space with y pointing down: `x = (x_ndc + 1) · width/2`,
 //! `y = (1 − y_ndc) · height/2`, so row 0 is the top of the image and a triangle that is
 //! counter-clockwise in window space (front-facing) has a negative signed area here.
 
-use crate::clip::MAX_POLYGON;
+use glam::Vec4;
+
+use crate::clip::{ClipVolume, MAX_POLYGON};
 use crate::fixed::{self, GUARD_BAND_PX, first_pixel_at_or_after, last_pixel_at_or_before};
 use crate::framebuffer::PixelRect;
 use crate::shader::{ClipVertex, Varyings};
@@ -87,7 +91,8 @@ pub struct TriangleSetup {
     pub depth: [f32; 3],
 }
 
-/// What fragment shading needs of a triangle, read only for triangles that some pixel shows.
+/// What fragment shading needs of a triangle, gathered only for triangles that some pixel
+/// shows (see [`Source`]).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Interpolants<V> {
     /// `1 / w_clip` of each vertex, for perspective-correct weights.
@@ -100,18 +105,42 @@ pub struct Interpolants<V> {
     pub draw: u32,
 }
 
-/// Set-up triangles in drawing order, each with its interpolants at the same index.
+/// Where a set-up triangle's [`Interpolants`] are.
+///
+/// Most triangles reach setup unclipped, and most of those (on a dense mesh, nearly all)
+/// are hidden or cover no pixel at all: their interpolants are not copied at setup but
+/// gathered from the shaded vertices when a pixel turns out to show them.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Source {
+    /// Triangle `triangle` of draw `draw`, unclipped, its vertices in index order for a
+    /// back-facing triangle and in the order (0, 2, 1) for a front-facing one (setup
+    /// rasterizes in positive order).
+    Mesh {
+        /// Index of the draw.
+        draw: u32,
+        /// Index into the draw's triangles.
+        triangle: u32,
+        /// Counter-clockwise in window space.
+        front_facing: bool,
+    },
+    /// A piece of a clipped polygon: index into [`SetUp::interpolants`].
+    Stored(u32),
+}
+
+/// Set-up triangles in drawing order, each with the [`Source`] of its interpolants.
 #[derive(Clone, Debug)]
 pub struct SetUp<V> {
     /// Coverage and depth.
     pub triangles: Vec<TriangleSetup>,
-    /// Interpolation data.
+    /// Where each triangle's interpolants are.
+    pub sources: Vec<Source>,
+    /// The interpolants of the pieces of clipped polygons, which exist nowhere else.
     pub interpolants: Vec<Interpolants<V>>,
 }
 
 impl<V> Default for SetUp<V> {
     fn default() -> Self {
-        Self { triangles: Vec::new(), interpolants: Vec::new() }
+        Self { triangles: Vec::new(), sources: Vec::new(), interpolants: Vec::new() }
     }
 }
 
@@ -119,6 +148,7 @@ impl<V> SetUp<V> {
     /// No triangles, keeping the allocations.
     pub fn clear(&mut self) {
         self.triangles.clear();
+        self.sources.clear();
         self.interpolants.clear();
     }
 
@@ -194,16 +224,23 @@ pub struct WindowVertex<V> {
 
 /// The perspective divide, viewport transform and snap of one clip-space vertex; `None` for a
 /// vertex with no meaningful window position (NaN, or `w ≤ 0` left by rounding).
+#[must_use]
+pub fn to_window<V: Varyings>(v: &ClipVertex<V>, viewport: PixelRect) -> Option<WindowVertex<V>> {
+    let (position, depth, inv_w) = project(v.position, viewport)?;
+    Some(WindowVertex { position, depth, inv_w, varyings: v.varyings })
+}
+
+/// Window position (snapped), depth and `1 / w` of a clip-space position.
 ///
 /// Clipping keeps vertices inside the guard band, but only up to `f32` rounding: a vertex the
 /// clipper creates next to the eye (`w ≈ 0`, only possible for clip coordinates that no
 /// perspective matrix produces) can have an `x / w` that is pure rounding error. Its exact
 /// position is on the guard band, so that is where it is clamped; this keeps every snapped
 /// coordinate inside the fixed-point budget.
-#[must_use]
-pub fn to_window<V: Varyings>(v: &ClipVertex<V>, viewport: PixelRect) -> Option<WindowVertex<V>> {
-    let inv_w = 1.0 / v.position.w;
-    let ndc = v.position.truncate() * inv_w;
+#[inline]
+fn project(position: Vec4, viewport: PixelRect) -> Option<(FixedPoint, f32, f32)> {
+    let inv_w = 1.0 / position.w;
+    let ndc = position.truncate() * inv_w;
     let (width, height) = (viewport.x1 as f32, viewport.y1 as f32);
     let x = (ndc.x + 1.0) * (width * 0.5);
     let y = (1.0 - ndc.y) * (height * 0.5);
@@ -212,7 +249,40 @@ pub fn to_window<V: Varyings>(v: &ClipVertex<V>, viewport: PixelRect) -> Option<
         return None;
     }
     let guard = |v: f32, side: f32| fixed::snap(v.clamp(-GUARD_BAND_PX, side + GUARD_BAND_PX));
-    Some(WindowVertex { position: [guard(x, width), guard(y, height)], depth, inv_w, varyings: v.varyings })
+    Some(([guard(x, width), guard(y, height)], depth, inv_w))
+}
+
+/// A shaded vertex as triangle setup first sees it: projected once, however many triangles
+/// share it, with the outcode that says whether its triangles need the clipper.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ScreenVertex {
+    /// Raster-space position in sub-pixel fixed point (meaningful when `code` is 0).
+    pub position: [i32; 2],
+    /// Window depth.
+    pub depth: f32,
+    /// `1 / w_clip`.
+    pub inv_w: f32,
+    /// [`ClipVolume::code`], or [`ScreenVertex::UNPROJECTED`]: a triangle whose vertices all
+    /// have code 0 is set up from these values alone.
+    pub code: u8,
+}
+
+impl ScreenVertex {
+    /// Code of a vertex inside the clip volume that still has no window position (`w = 0`).
+    pub const UNPROJECTED: u8 = 0x80;
+
+    /// The screen vertex of a clip-space position.
+    #[inline]
+    #[must_use]
+    pub fn new(position: Vec4, volume: &ClipVolume, viewport: PixelRect) -> Self {
+        let code = volume.code(position);
+        let projected = if code == 0 { project(position, viewport) } else { None };
+        match projected {
+            // Snapped coordinates are inside the budget (|X| < 2^23), so they fit i32.
+            Some((p, depth, inv_w)) => Self { position: p.map(|c| c as i32), depth, inv_w, code },
+            None => Self { position: [0; 2], depth: 0.0, inv_w: 0.0, code: code | Self::UNPROJECTED },
+        }
+    }
 }
 
 /// The pixels whose centres lie inside the snapped bounding box, clamped to the viewport.
@@ -251,7 +321,7 @@ pub fn setup_polygon<V: Varyings>(
         let tri = [a, b, c];
         let area = orient2d(tri[0].position, tri[1].position, tri[2].position);
         if let Some(front_facing) = facing(area, cull) {
-            setup_triangle(tri, front_facing, viewport, draw, out);
+            store_triangle(tri, front_facing, viewport, draw, out);
         }
         return;
     }
@@ -265,7 +335,7 @@ pub fn setup_polygon<V: Varyings>(
     let fan = || (1..window.len() - 1).map(|i| [window[0], window[i], window[i + 1]]);
     let area: i64 = fan().map(|[a, b, c]| orient2d(a.position, b.position, c.position)).sum();
     if let Some(front_facing) = facing(area, cull) {
-        fan().for_each(|tri| setup_triangle(tri, front_facing, viewport, draw, out));
+        fan().for_each(|tri| store_triangle(tri, front_facing, viewport, draw, out));
     }
 }
 
@@ -276,26 +346,40 @@ fn facing(area: i64, cull: CullMode) -> Option<bool> {
     (area != 0 && cull.keeps(front_facing)).then_some(front_facing)
 }
 
-/// Sets up one triangle of a primitive that faces `front_facing` into `out`, unless its own
-/// snapped area is zero or disagrees with that facing, or it covers no pixel centre.
-fn setup_triangle<V: Varyings>(
+/// Sets up triangle `triangle` of draw `draw`, whose vertices all have code 0, into `out`,
+/// unless it is culled, has no area or covers no pixel centre. Its interpolants stay with
+/// the shaded vertices ([`Source::Mesh`]).
+#[inline]
+pub fn setup_mesh_triangle<V>(
+    v: [ScreenVertex; 3],
+    viewport: PixelRect,
+    cull: CullMode,
+    (draw, triangle): (u32, u32),
+    out: &mut SetUp<V>,
+) {
+    debug_assert!(v.iter().all(|v| v.code == 0));
+    let positions = v.map(|v| v.position.map(i64::from));
+    let Some(front_facing) = facing(orient2d(positions[0], positions[1], positions[2]), cull) else { return };
+    if let Some(tri) = setup_triangle(positions, v.map(|v| v.depth), front_facing, viewport) {
+        out.triangles.push(tri);
+        out.sources.push(Source::Mesh { draw, triangle, front_facing });
+    }
+}
+
+/// Sets up one triangle of a clipped primitive, storing its interpolants with it.
+fn store_triangle<V: Varyings>(
     tri: [WindowVertex<V>; 3],
     front_facing: bool,
     viewport: PixelRect,
     draw: u32,
     out: &mut SetUp<V>,
 ) {
-    // Rasterize in positive order; swapping two vertices keeps each one's attributes.
-    let tri = if front_facing { [tri[0], tri[2], tri[1]] } else { tri };
-    let vertices = tri.map(|v| v.position);
-    let area = orient2d(vertices[0], vertices[1], vertices[2]);
-    if area <= 0 {
+    let Some(setup) = setup_triangle(tri.map(|v| v.position), tri.map(|v| v.depth), front_facing, viewport) else {
         return;
-    }
-    let Some(bbox) = pixel_bounds(&vertices, viewport) else { return };
-    // Snapped coordinates are inside the budget (|X| < 2^23), so they fit i32.
-    let vertices = vertices.map(|v| v.map(|c| c as i32));
-    out.triangles.push(TriangleSetup { vertices, bbox, inv_area: 1.0 / area as f32, depth: tri.map(|v| v.depth) });
+    };
+    let tri = positive_order(tri, front_facing);
+    out.triangles.push(setup);
+    out.sources.push(Source::Stored(out.interpolants.len() as u32));
     out.interpolants.push(Interpolants {
         inv_w: tri.map(|v| v.inv_w),
         varyings: tri.map(|v| v.varyings),
@@ -304,10 +388,36 @@ fn setup_triangle<V: Varyings>(
     });
 }
 
+/// A triangle's vertices in the order setup rasterizes them: swapping two vertices of a
+/// front-facing (negative-area) triangle makes its area positive.
+#[inline]
+#[must_use]
+pub fn positive_order<T>([a, b, c]: [T; 3], front_facing: bool) -> [T; 3] {
+    if front_facing { [a, c, b] } else { [a, b, c] }
+}
+
+/// The set-up of one triangle of a primitive that faces `front_facing`, unless its own
+/// snapped area is zero or disagrees with that facing, or it covers no pixel centre.
+#[inline]
+fn setup_triangle(
+    positions: [FixedPoint; 3],
+    depth: [f32; 3],
+    front_facing: bool,
+    viewport: PixelRect,
+) -> Option<TriangleSetup> {
+    let vertices = positive_order(positions, front_facing);
+    let area = orient2d(vertices[0], vertices[1], vertices[2]);
+    if area <= 0 {
+        return None;
+    }
+    let bbox = pixel_bounds(&vertices, viewport)?;
+    // Snapped coordinates are inside the budget (|X| < 2^23), so they fit i32.
+    let vertices = vertices.map(|v| v.map(|c| c as i32));
+    Some(TriangleSetup { vertices, bbox, inv_area: 1.0 / area as f32, depth: positive_order(depth, front_facing) })
+}
+
 #[cfg(test)]
 mod tests {
-    use glam::Vec4;
-
     use super::*;
     use crate::fixed::pixel_centre;
 
