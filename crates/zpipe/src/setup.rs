@@ -260,7 +260,7 @@ pub struct ScreenVertex {
     pub position: [i32; 2],
     /// Window depth.
     pub depth: f32,
-    /// `1 / w_clip`.
+    /// `1 / w_clip` (whatever the code).
     pub inv_w: f32,
     /// [`ClipVolume::code`], or [`ScreenVertex::UNPROJECTED`]: a triangle whose vertices all
     /// have code 0 is set up from these values alone.
@@ -280,7 +280,7 @@ impl ScreenVertex {
         match projected {
             // Snapped coordinates are inside the budget (|X| < 2^23), so they fit i32.
             Some((p, depth, inv_w)) => Self { position: p.map(|c| c as i32), depth, inv_w, code },
-            None => Self { position: [0; 2], depth: 0.0, inv_w: 0.0, code: code | Self::UNPROJECTED },
+            None => Self { position: [0; 2], depth: 0.0, inv_w: 1.0 / position.w, code: code | Self::UNPROJECTED },
         }
     }
 }
