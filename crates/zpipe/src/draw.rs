@@ -223,8 +223,12 @@ impl<V: Varyings> Pipeline<V> {
                     for (c, chunk) in chunks.iter().enumerate() {
                         for &t in chunk.bins.tile(index) {
                             let (t, rect) = (t as usize, tile.rect);
-                            let (tri, id, attrs) = (&chunk.set_up.triangles[t], triangle_id(c, t), forward(&chunk.set_up, t));
-                            let forward = attrs.as_ref().map(|a| (shader(a.draw), a));
+                            let (tri, id) = (&chunk.set_up.triangles[t], triangle_id(c, t));
+                            let Some(attrs) = forward(&chunk.set_up, t) else {
+                                raster::resolve_visibility(tri, id, depth, &mut tile);
+                                continue;
+                            };
+                            let forward = Some((shader(attrs.draw), &attrs));
                             raster::rasterize(tri, rect, |x, y, e| {
                                 shaded += fragment_op(forward, tri, id, e, (x, y), depth, tile.pixel_mut(x, y));
                             });

@@ -7,9 +7,15 @@
 //! Edge functions are stepped incrementally in exact integers (`E += dx · 256` per pixel), so
 //! every value equals the one [`crate::raster_ref`] computes from scratch.
 
-use crate::fixed::{SUBPIXEL_ONE, pixel_centre};
-use crate::framebuffer::PixelRect;
+use wide::bytemuck::cast;
+use wide::{f32x8, i32x8};
+
+use crate::fixed::{SUBPIXEL_BITS, SUBPIXEL_ONE, pixel_centre};
+use crate::fragment;
+use crate::framebuffer::{PixelRect, Tile};
 use crate::setup::TriangleSetup;
+use crate::shading::real::LANES;
+use crate::state::DepthMode;
 
 /// Calls `covered(x, y, e)` for every pixel centre in `rect` that `tri` covers.
 #[inline]
@@ -31,4 +37,76 @@ pub fn rasterize(tri: &TriangleSetup, rect: PixelRect, mut covered: impl FnMut(u
         }
         row = [row[0] + step_y[0], row[1] + step_y[1], row[2] + step_y[2]];
     }
+}
+
+/// Largest extent, in sub-pixels, of a triangle's vertices on either axis for the 8-wide
+/// path. At every pixel centre of its bounding box, widened by up to a lane group on each
+/// side, an edge value is then below `2 · S · (S + 8 px) < 2^30` in magnitude, so it fits
+/// `i32`, and `i32 → f32` rounds it exactly as `i64 → f32` does.
+const MAX_EXTENT_X8: i32 = 64 << SUBPIXEL_BITS;
+
+/// Pixel offsets of the lanes of a group.
+const LANE_OFFSETS: [i32; LANES] = [0, 1, 2, 3, 4, 5, 6, 7];
+
+/// Rasterization fused with the visibility pass, eight pixels at a time: for every pixel
+/// centre of `tile` that `tri` covers and whose depth passes `depth_mode`, stores `id` (and
+/// the depth, if written). The same result as [`rasterize`] feeding
+/// [`fragment::resolve_visibility`] pixel by pixel, to which it falls back for triangles too
+/// large for `i32` lanes.
+pub fn resolve_visibility(tri: &TriangleSetup, id: u32, depth_mode: DepthMode, tile: &mut Tile<'_>) {
+    let Some(rect) = tri.bbox.intersect(tile.rect) else { return };
+    let extent = |axis: usize| {
+        let c = tri.vertices.map(|v| v[axis]);
+        c[0].max(c[1]).max(c[2]) - c[0].min(c[1]).min(c[2])
+    };
+    if extent(0) > MAX_EXTENT_X8 || extent(1) > MAX_EXTENT_X8 {
+        rasterize(tri, rect, |x, y, e| fragment::resolve_visibility(tri, e, id, depth_mode, tile.pixel_mut(x, y)));
+        return;
+    }
+    let edges = tri.edges();
+    // Groups start at multiples of LANES from the tile's left edge, so they never leave a row.
+    let x_start = rect.x0 - (rect.x0 - tile.rect.x0) % LANES as u32;
+    let lanes = i32x8::from(LANE_OFFSETS);
+    let step_x = edges.map(|e| e.dx * SUBPIXEL_ONE);
+    let lane_step = step_x.map(|s| lanes * i32x8::splat(s as i32));
+    let group_step = step_x.map(|s| i32x8::splat(s as i32 * LANES as i32));
+    let min = edges.map(|e| i32x8::splat(e.min as i32 - 1));
+    let (x0, x1) = (i32x8::splat(rect.x0 as i32 - 1), i32x8::splat(rect.x1 as i32));
+    let (inv_area, depth) = (f32x8::splat(tri.inv_area), tri.depth.map(f32x8::splat));
+    for y in rect.y0..rect.y1 {
+        let (cx, cy) = (pixel_centre(i64::from(x_start)), pixel_centre(i64::from(y)));
+        let mut e = [0, 1, 2].map(|i| i32x8::splat(edges[i].at(cx, cy) as i32) + lane_step[i]);
+        let mut xs = lanes + i32x8::splat(x_start as i32);
+        let mut offset = tile.offset(x_start, y);
+        for _ in (x_start..rect.x1).step_by(LANES) {
+            let covered = xs.simd_gt(x0) & x1.simd_gt(xs) & [0, 1, 2].map(|i| e[i].simd_gt(min[i])).iter().fold(
+                i32x8::splat(-1),
+                |m, &c| m & c,
+            );
+            if covered.to_bitmask() != 0 {
+                let b = e.map(|e| e.round_float() * inv_area);
+                let z = depth[0] * b[0] + depth[1] * b[1] + depth[2] * b[2];
+                write_visible(tile, offset, cast::<i32x8, f32x8>(covered), z, id, depth_mode);
+            }
+            e = [0, 1, 2].map(|i| e[i] + group_step[i]);
+            xs += i32x8::splat(LANES as i32);
+            offset += LANES;
+        }
+    }
+}
+
+/// The depth test and visibility write of one lane group at `offset`, for the lanes of
+/// `covered` (all bits set in a covered lane).
+#[inline]
+fn write_visible(tile: &mut Tile<'_>, offset: usize, covered: f32x8, z: f32x8, id: u32, depth_mode: DepthMode) {
+    let group = offset..offset + LANES;
+    let stored = f32x8::from(<[f32; LANES]>::try_from(&tile.depth[group.clone()]).expect("a lane group"));
+    // `z < stored` is false for NaN, as in the scalar test.
+    let kept = if depth_mode.test_less { covered & z.simd_lt(stored) } else { covered };
+    if depth_mode.write {
+        tile.depth[group.clone()].copy_from_slice(&kept.select(z, stored).to_array());
+    }
+    let visibility: [u32; LANES] = tile.visibility[group.clone()].try_into().expect("a lane group");
+    let visibility = cast::<f32x8, i32x8>(kept).select(i32x8::splat(id as i32), cast(visibility));
+    tile.visibility[group].copy_from_slice(&cast::<i32x8, [u32; LANES]>(visibility));
 }
