@@ -31,9 +31,17 @@ impl TileGrid {
     /// Calls `f` with the index of every tile that `rect` touches.
     #[inline]
     fn for_each_tile(&self, rect: PixelRect, mut f: impl FnMut(usize)) {
-        let s = self.tile_size;
-        for ty in rect.y0 / s..=(rect.y1 - 1) / s {
-            for tx in rect.x0 / s..=(rect.x1 - 1) / s {
+        // The tile size is a power of two: shifts, not divisions, in this per-triangle loop.
+        debug_assert!(self.tile_size.is_power_of_two());
+        let shift = self.tile_size.trailing_zeros();
+        let (tx0, tx1, ty0, ty1) = (rect.x0 >> shift, (rect.x1 - 1) >> shift, rect.y0 >> shift, (rect.y1 - 1) >> shift);
+        if tx0 == tx1 && ty0 == ty1 {
+            // Most triangles of a real mesh lie in one tile.
+            f((ty0 * self.tiles_x + tx0) as usize);
+            return;
+        }
+        for ty in ty0..=ty1 {
+            for tx in tx0..=tx1 {
                 f((ty * self.tiles_x + tx) as usize);
             }
         }

@@ -286,6 +286,7 @@ impl ScreenVertex {
 }
 
 /// The pixels whose centres lie inside the snapped bounding box, clamped to the viewport.
+#[inline]
 fn pixel_bounds(p: &[FixedPoint; 3], viewport: PixelRect) -> Option<PixelRect> {
     let axis = |i: usize, hi: u32| {
         let lo = first_pixel_at_or_after(p[0][i].min(p[1][i]).min(p[2][i])).max(0);
@@ -405,14 +406,16 @@ fn setup_triangle(
     front_facing: bool,
     viewport: PixelRect,
 ) -> Option<TriangleSetup> {
-    let vertices = positive_order(positions, front_facing);
-    let area = orient2d(vertices[0], vertices[1], vertices[2]);
+    // Swapped as scalars: selecting whole arrays makes the compiler copy them through memory.
+    let [a, b, c] = positions;
+    let (b, c) = if front_facing { (c, b) } else { (b, c) };
+    let area = orient2d(a, b, c);
     if area <= 0 {
         return None;
     }
-    let bbox = pixel_bounds(&vertices, viewport)?;
+    let bbox = pixel_bounds(&[a, b, c], viewport)?;
     // Snapped coordinates are inside the budget (|X| < 2^23), so they fit i32.
-    let vertices = vertices.map(|v| v.map(|c| c as i32));
+    let vertices = [a, b, c].map(|v| v.map(|c| c as i32));
     Some(TriangleSetup { vertices, bbox, inv_area: 1.0 / area as f32, depth: positive_order(depth, front_facing) })
 }
 

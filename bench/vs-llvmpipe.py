@@ -1,0 +1,65 @@
+#!/usr/bin/env python3
+"""Time zpipe and Mesa llvmpipe on the same scene files, back to back, and print the ratios.
+
+Usage: bench/vs-llvmpipe.py [--rounds 5] [--frames 40] [--threads 2] [SCENE.toml ...]
+
+Each round runs `zpipe render S --frames F --threads T --json` and then the shared llvmpipe
+reference (`../shared/reference/ref --scene S --frames F --threads T`) on every scene, so the
+two see the same machine load; the table gives the median over rounds of each run's median
+frame time. The machine is shared and noisy: read the ratio, not the absolute numbers.
+"""
+import argparse
+import json
+import pathlib
+import statistics
+import subprocess
+import sys
+
+ROOT = pathlib.Path(__file__).resolve().parent.parent
+REF = ROOT.parent / "shared" / "reference" / "ref"
+ZPIPE = ROOT / "target" / "release" / "zpipe"
+DEFAULT_SCENES = ["games101", "bunny_1080p", "igea_1080p", "igea_2160p"]
+
+
+def last_json_line(text):
+    return json.loads([line for line in text.splitlines() if line.startswith("{")][-1])
+
+
+def time_zpipe(scene, frames, threads):
+    out = subprocess.run(
+        [ZPIPE, "render", scene, "-o", "/dev/null", "--frames", str(frames), "--threads", str(threads), "--json"],
+        check=True, capture_output=True, text=True).stdout
+    return last_json_line(out)["median_ms"]
+
+
+def time_llvmpipe(scene, frames, threads):
+    out = subprocess.run([REF, "--scene", scene, "--frames", str(frames), "--threads", str(threads)],
+                         check=True, capture_output=True, text=True).stdout
+    return last_json_line(out)["median_ms"]
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("scenes", nargs="*")
+    ap.add_argument("--rounds", type=int, default=5)
+    ap.add_argument("--frames", type=int, default=40)
+    ap.add_argument("--threads", type=int, default=2)
+    a = ap.parse_args()
+    scenes = a.scenes or [str(ROOT / "bench" / "scenes" / f"{s}.toml") for s in DEFAULT_SCENES]
+    subprocess.run(["cargo", "build", "--release", "-q"], check=True, cwd=ROOT)
+    times = {s: ([], []) for s in scenes}
+    for r in range(a.rounds):
+        for s in scenes:
+            times[s][0].append(time_zpipe(s, a.frames, a.threads))
+            times[s][1].append(time_llvmpipe(s, a.frames, a.threads))
+        print(f"round {r + 1}/{a.rounds} done", file=sys.stderr)
+    print(f"| scene | zpipe ms | llvmpipe ms | ratio |  ({a.threads} threads, {a.frames} frames, "
+          f"median of {a.rounds} rounds)")
+    print("| --- | --- | --- | --- |")
+    for s in scenes:
+        z, l = (statistics.median(t) for t in times[s])
+        print(f"| {pathlib.Path(s).stem} | {z:.2f} | {l:.2f} | {z / l:.2f} |")
+
+
+if __name__ == "__main__":
+    main()
