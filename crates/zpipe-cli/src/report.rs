@@ -59,6 +59,7 @@ impl Report<'_> {
                 "median_ms": frame.median,
                 "min_ms": frame.min,
                 "max_ms": frame.max,
+                "first_ms": self.frames[0].elapsed.as_secs_f64() * 1000.0,
                 "covered_pixels": self.covered,
                 "output": self.args.output,
             });

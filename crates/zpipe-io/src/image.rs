@@ -17,25 +17,34 @@ use crate::Error;
 /// If `rgb` does not hold `width · height · 3` bytes.
 pub fn write_png(path: &Path, width: u32, height: u32, rgb: &[u8]) -> Result<(), Error> {
     assert_eq!(rgb.len(), width as usize * height as usize * 3, "RGB8 buffer size");
+    let io = |e| Error::io(path, e);
+    if std::fs::metadata(path).is_ok_and(|m| !m.is_file() && !m.is_dir()) {
+        // A device or pipe (`-o /dev/null`): renaming over it would replace it with a file.
+        let file = std::fs::OpenOptions::new().write(true).open(path).map_err(io)?;
+        return encode(path, std::io::BufWriter::new(file), width, height, rgb);
+    }
     let dir = match path.parent() {
         Some(p) if !p.as_os_str().is_empty() => p,
         _ => Path::new("."),
     };
-    let io = |e| Error::io(path, e);
     let mut tmp = temp_builder().tempfile_in(dir).map_err(io)?;
-    {
-        let mut encoder = png::Encoder::new(std::io::BufWriter::new(tmp.as_file_mut()), width, height);
-        encoder.set_color(png::ColorType::Rgb);
-        encoder.set_depth(png::BitDepth::Eight);
-        let png_error = |source| Error::Png { path: path.into(), source };
-        let mut writer = encoder.write_header().map_err(png_error)?;
-        writer.write_image_data(rgb).map_err(png_error)?;
-        writer.finish().map_err(png_error)?;
-    }
+    encode(path, std::io::BufWriter::new(tmp.as_file_mut()), width, height, rgb)?;
     tmp.as_file_mut().flush().map_err(io)?;
     tmp.as_file().sync_all().map_err(io)?;
     tmp.persist(path).map_err(|e| io(e.error))?;
     Ok(())
+}
+
+/// Encodes `rgb` as an 8-bit RGB PNG into `out`; `path` names it in errors.
+fn encode(path: &Path, mut out: impl Write, width: u32, height: u32, rgb: &[u8]) -> Result<(), Error> {
+    let mut encoder = png::Encoder::new(&mut out, width, height);
+    encoder.set_color(png::ColorType::Rgb);
+    encoder.set_depth(png::BitDepth::Eight);
+    let png_error = |source| Error::Png { path: path.into(), source };
+    let mut writer = encoder.write_header().map_err(png_error)?;
+    writer.write_image_data(rgb).map_err(png_error)?;
+    writer.finish().map_err(png_error)?;
+    out.flush().map_err(|e| Error::io(path, e))
 }
 
 /// Temporary files for output, created with the permissions `File::create` would give the
@@ -94,5 +103,13 @@ mod tests {
         assert!(write_png(&blocked, 1, 1, &[0, 0, 0]).is_err());
         assert_eq!(std::fs::read(&path).unwrap(), b"old");
         assert!(write_png(&dir.path().join("missing/out.png"), 1, 1, &[0, 0, 0]).is_err());
+    }
+
+    #[cfg(unix)]
+    #[test]
+    fn a_device_is_written_into_not_replaced() {
+        use std::os::unix::fs::FileTypeExt;
+        write_png(Path::new("/dev/null"), 1, 1, &[0, 0, 0]).unwrap();
+        assert!(std::fs::metadata("/dev/null").unwrap().file_type().is_char_device());
     }
 }

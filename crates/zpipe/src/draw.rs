@@ -197,7 +197,8 @@ impl<V: Varyings> Pipeline<V> {
         let chunks = &self.chunks[..self.active_chunks];
         let depth = pass.state.depth;
         let shader = |draw: u32| pass.draws[draw as usize].shader;
-        let interpolants = |set_up: &SetUp<V>, t: usize| gather_interpolants(pass, |d| shaded(pass, &self.shaded, d), set_up, t);
+        let interpolants =
+            |set_up: &SetUp<V>, t: usize| gather_interpolants(pass, |d| shaded(pass, &self.shaded, d), set_up, t);
         let triangle = |id: u32| {
             let (set_up, i) = (&chunks[(id >> ID_INDEX_BITS) as usize].set_up, (id & ID_INDEX_MASK) as usize);
             (&set_up.triangles[i], interpolants(set_up, i))

@@ -79,10 +79,9 @@ pub fn resolve_visibility(tri: &TriangleSetup, id: u32, depth_mode: DepthMode, t
         let mut xs = lanes + i32x8::splat(x_start as i32);
         let mut offset = tile.offset(x_start, y);
         for _ in (x_start..rect.x1).step_by(LANES) {
-            let covered = xs.simd_gt(x0) & x1.simd_gt(xs) & [0, 1, 2].map(|i| e[i].simd_gt(min[i])).iter().fold(
-                i32x8::splat(-1),
-                |m, &c| m & c,
-            );
+            let covered = xs.simd_gt(x0)
+                & x1.simd_gt(xs)
+                & [0, 1, 2].map(|i| e[i].simd_gt(min[i])).iter().fold(i32x8::splat(-1), |m, &c| m & c);
             if covered.to_bitmask() != 0 {
                 let b = e.map(|e| e.round_float() * inv_area);
                 let z = depth[0] * b[0] + depth[1] * b[1] + depth[2] * b[2];

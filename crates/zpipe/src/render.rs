@@ -5,6 +5,7 @@
 //! so frame after frame reuses every buffer.
 
 use glam::{DMat3, DMat4};
+use smallvec::SmallVec;
 
 use crate::draw::{Draw, Order, Pass, PassStats, Pipeline, Rasterizer, TriangleRef, VertexBuffer};
 use crate::framebuffer::Framebuffer;
@@ -116,12 +117,17 @@ where
     S::Vertex: Send + Sync,
 {
     fn draw(&mut self, target: &mut Framebuffer, clear: Clear) -> PassStats {
-        let draws: Vec<Draw<'_, S>> = self.objects.iter().map(|(s, buffer)| Draw::new(s, buffer)).collect();
+        let draws: SmallVec<[Draw<'_, S>; INLINE_DRAWS]> =
+            self.objects.iter().map(|(s, buffer)| Draw::new(s, buffer)).collect();
         let order = self.painter_order.as_deref().map_or(Order::Submission, Order::Explicit);
         let pass = Pass { draws: &draws, order, state: self.state, clear: Some(clear) };
         self.pipeline.run(target, &pass).expect("the painter's order is built from these draws")
     }
 }
+
+/// Objects whose draw list a frame keeps on the stack: up to this many, a steady-state
+/// frame allocates nothing (the draws borrow the prepared objects, so they cannot be kept).
+const INLINE_DRAWS: usize = 16;
 
 /// The per-scene matrices and settings the shaders are made from.
 struct Context<'a> {

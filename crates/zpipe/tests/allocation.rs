@@ -1,0 +1,37 @@
+//! Steady-state frames allocate nothing: every buffer, bin and vertex cache is kept from the
+//! frame before. (Its own test binary: the counting allocator is process-wide.)
+
+use std::sync::Arc;
+
+use zpipe::{Frequency, NormalsMode, Object, Scene, SceneRenderer, Visibility, shapes};
+
+#[global_allocator]
+static ALLOC: dhat::Alloc = dhat::Alloc;
+
+/// Heap blocks allocated while rendering `frames` frames after two warm-up frames.
+fn allocations_in_steady_state(scene: &Scene, frames: usize) -> u64 {
+    let mut renderer = SceneRenderer::new(scene).expect("a valid scene");
+    renderer.render();
+    renderer.render();
+    let before = dhat::HeapStats::get().total_blocks;
+    for _ in 0..frames {
+        renderer.render();
+    }
+    dhat::HeapStats::get().total_blocks - before
+}
+
+#[test]
+fn steady_state_frames_do_not_allocate() {
+    let _profiler = dhat::Profiler::builder().testing().build();
+    let mut sphere = Object::new(Arc::new(shapes::sphere()));
+    sphere.normals = NormalsMode::Face;
+    let mut scene = Scene::new(vec![sphere, Object::new(Arc::new(shapes::cube()))]);
+    (scene.image.width, scene.image.height) = (320, 200);
+    for frequency in [Frequency::Phong, Frequency::Gouraud, Frequency::Flat] {
+        for visibility in [Visibility::ZBuffer, Visibility::Painter] {
+            (scene.render.frequency, scene.render.visibility) = (frequency, visibility);
+            let blocks = allocations_in_steady_state(&scene, 3);
+            assert_eq!(blocks, 0, "{frequency:?} {visibility:?}: {blocks} allocations in 3 frames");
+        }
+    }
+}
