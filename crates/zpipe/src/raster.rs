@@ -45,21 +45,27 @@ pub fn rasterize(tri: &TriangleSetup, rect: PixelRect, mut covered: impl FnMut(u
 /// `i32`, and `i32 → f32` rounds it exactly as `i64 → f32` does.
 const MAX_EXTENT_X8: i32 = 64 << SUBPIXEL_BITS;
 
+/// Triangles that touch at most this many pixels of a tile on each side are tested pixel by
+/// pixel: for them, setting up the lanes costs more than it saves (measured with the `raster`
+/// bench: −40% for 2-pixel triangles).
+const MAX_SCALAR_SIDE: u32 = 2;
+
 /// Pixel offsets of the lanes of a group.
 const LANE_OFFSETS: [i32; LANES] = [0, 1, 2, 3, 4, 5, 6, 7];
 
 /// Rasterization fused with the visibility pass, eight pixels at a time: for every pixel
 /// centre of `tile` that `tri` covers and whose depth passes `depth_mode`, stores `id` (and
 /// the depth, if written). The same result as [`rasterize`] feeding
-/// [`fragment::resolve_visibility`] pixel by pixel, to which it falls back for triangles too
-/// large for `i32` lanes.
+/// [`fragment::resolve_visibility`] pixel by pixel, which it does itself for triangles too
+/// large for `i32` lanes and too small to fill them.
 pub fn resolve_visibility(tri: &TriangleSetup, id: u32, depth_mode: DepthMode, tile: &mut Tile<'_>) {
     let Some(rect) = tri.bbox.intersect(tile.rect) else { return };
     let extent = |axis: usize| {
         let c = tri.vertices.map(|v| v[axis]);
         c[0].max(c[1]).max(c[2]) - c[0].min(c[1]).min(c[2])
     };
-    if extent(0) > MAX_EXTENT_X8 || extent(1) > MAX_EXTENT_X8 {
+    let tiny = rect.x1 - rect.x0 <= MAX_SCALAR_SIDE && rect.y1 - rect.y0 <= MAX_SCALAR_SIDE;
+    if tiny || extent(0) > MAX_EXTENT_X8 || extent(1) > MAX_EXTENT_X8 {
         rasterize(tri, rect, |x, y, e| fragment::resolve_visibility(tri, e, id, depth_mode, tile.pixel_mut(x, y)));
         return;
     }
