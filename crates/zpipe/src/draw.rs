@@ -28,8 +28,15 @@ use crate::state::{Clear, CullMode, DepthMode};
 use crate::vertex::{Screen, Shaded, ShadedVertices};
 use crate::{fragment, raster, raster_ref, vertex};
 
-/// Triangles per unit of parallel triangle processing.
+/// Most triangles per unit of parallel triangle processing. Every tile walks every chunk's
+/// bins, so big meshes want few chunks.
 const TRIANGLES_PER_CHUNK: usize = 2048;
+
+/// Fewest triangles per chunk, and the number of chunks a smaller draw is cut into so that
+/// it still spreads over the threads. (Chunking never changes the image: chunks are
+/// concatenated in order.)
+const MIN_TRIANGLES_PER_CHUNK: usize = 256;
+const MIN_CHUNKS_PER_DRAW: usize = 8;
 
 /// Which rasterizer turns triangles into fragments.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
@@ -145,8 +152,10 @@ impl<V: Varyings> Pipeline<V> {
             chunks[used].span = span;
             used += 1;
         };
-        let split =
-            |len: usize| (0..len).step_by(TRIANGLES_PER_CHUNK).map(move |s| (s, (s + TRIANGLES_PER_CHUNK).min(len)));
+        let split = |len: usize| {
+            let size = len.div_ceil(MIN_CHUNKS_PER_DRAW).clamp(MIN_TRIANGLES_PER_CHUNK, TRIANGLES_PER_CHUNK);
+            (0..len).step_by(size).map(move |s| (s, (s + size).min(len)))
+        };
         match pass.order {
             Order::Submission => {
                 for (draw, d) in pass.draws.iter().enumerate() {
