@@ -21,7 +21,7 @@ use crate::Error;
 use crate::bin::{Bins, TileGrid};
 use crate::clip::{Classification, ClipVolume, classify, clip_triangle};
 use crate::framebuffer::{Framebuffer, PixelMut, Tile};
-pub use crate::pass::{Draw, Order, Pass, PassStats, TriangleRef, VertexBuffer};
+pub use crate::pass::{Draw, Order, Pass, PassStats, SharedPositions, TriangleRef, VertexBuffer};
 use crate::setup::{Interpolants, SetUp, Source, TriangleSetup, positive_order, setup_mesh_triangle, setup_polygon};
 use crate::shader::{ClipVertex, Shader, Varyings};
 use crate::state::{Clear, CullMode, DepthMode};
@@ -138,6 +138,9 @@ impl<V: Varyings> Pipeline<V> {
             if vertex::worth_storing(draw.vertices.len(), draw.triangles.len()) {
                 vertex::process(draw.shader, draw.vertices, screen, out);
             }
+            if let Some(shared) = draw.shared {
+                vertex::process_shared(draw.shader, draw.vertices, shared, screen, out);
+            }
         }
     }
 
@@ -179,7 +182,7 @@ impl<V: Varyings> Pipeline<V> {
                 // Explicit triples rather than `array::map`, which does not always inline.
                 let [a, b, c] = pass.draws[draw as usize].triangles[triangle].map(|i| i as usize);
                 let vertices = shaded(draw);
-                let s = [vertices.screen(a, screen), vertices.screen(b, screen), vertices.screen(c, screen)];
+                let s = vertices.screen_triangle(triangle, [a, b, c], screen);
                 if s[0].code | s[1].code | s[2].code == 0 {
                     setup_mesh_triangle(s, screen.1, cull, (draw, triangle as u32), &mut chunk.set_up);
                 } else {
@@ -271,8 +274,10 @@ impl<V: Varyings> Pipeline<V> {
 /// Where draw `draw`'s shaded vertices are, given what the vertex stage stored.
 fn shaded<'a, S: Shader>(pass: &Pass<'a, S>, stored: &'a [ShadedVertices<S::Varyings>], draw: u32) -> Shaded<'a, S> {
     let d = &pass.draws[draw as usize];
-    let stored = vertex::worth_storing(d.vertices.len(), d.triangles.len()).then(|| &stored[draw as usize]);
-    Shaded { shader: d.shader, vertices: d.vertices, stored }
+    let out = &stored[draw as usize];
+    let stored = vertex::worth_storing(d.vertices.len(), d.triangles.len()).then_some(out);
+    let shared = d.shared.map(|shared| (shared, &out.shared_screen[..]));
+    Shaded { shader: d.shader, vertices: d.vertices, stored, shared }
 }
 
 /// The interpolants of set-up triangle `t`: stored with it, or gathered from the shaded

@@ -32,6 +32,9 @@ pub enum Error {
         /// Number of vertices.
         len: usize,
     },
+    /// Shared positions that do not match their vertex buffer's triangles.
+    #[error("{0} position triangles for a vertex buffer of {1} triangles")]
+    SharedPositions(usize, usize),
     /// An explicit triangle order naming a triangle the pass does not have.
     #[error("entry {index} of the triangle order names a triangle the pass does not have")]
     TriangleRef {

@@ -266,7 +266,15 @@ impl Mesh {
                 corners.map(|position| FlatVertex { position, centroid, normal })
             })
             .collect();
-        VertexBuffer::new(vertices, self.unshared_triangles()).expect("three fresh vertices per triangle")
+        self.unshared(vertices)
+    }
+
+    /// A buffer of three vertices per triangle, in mesh order, that knows which share a
+    /// position.
+    fn unshared<T>(&self, vertices: Vec<T>) -> VertexBuffer<T> {
+        VertexBuffer::new(vertices, self.unshared_triangles())
+            .and_then(|b| b.with_shared_positions(self.triangles.clone()))
+            .expect("three fresh vertices per triangle, at the mesh's positions")
     }
 
     fn unshared_triangles(&self) -> Vec<[u32; 3]> {
@@ -301,7 +309,7 @@ impl Mesh {
                 self.triangles[t].map(|i| Vertex { position: self.positions[i as usize], normal })
             })
             .collect();
-        VertexBuffer::new(vertices, self.unshared_triangles()).expect("three fresh vertices per triangle")
+        self.unshared(vertices)
     }
 
     fn smooth_normals(&self) -> VertexBuffer<Vertex> {

@@ -13,6 +13,19 @@ use crate::state::{Clear, RasterState};
 pub struct VertexBuffer<T> {
     vertices: Vec<T>,
     triangles: Vec<[u32; 3]>,
+    shared: Option<SharedPositions>,
+}
+
+/// Which vertices of a buffer have the same position: a second indexing of the buffer's
+/// triangles, by position. A mesh with face normals has three vertices per triangle, but
+/// each position is shared by about six triangles; a shader whose clip position depends on
+/// the position alone ([`Shader::POSITION_ONLY`]) is then projected once per position.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SharedPositions {
+    /// Per triangle, the positions of its corners, in the corners' order.
+    pub(crate) triangles: Vec<[u32; 3]>,
+    /// Per position, a vertex that has it.
+    pub(crate) representatives: Vec<u32>,
 }
 
 impl<T> VertexBuffer<T> {
@@ -26,8 +39,41 @@ impl<T> VertexBuffer<T> {
             triangles.iter().enumerate().find_map(|(t, tri)| tri.iter().find(|&&i| i as usize >= len).map(|&i| (t, i)));
         match bad {
             Some((triangle, index)) => Err(Error::VertexIndex { triangle, index, len }),
-            None => Ok(Self { vertices, triangles }),
+            None => Ok(Self { vertices, triangles, shared: None }),
         }
+    }
+
+    /// The same buffer, told which of its vertices have the same position: corner `k` of
+    /// triangle `t` has position `positions[t][k]`, and vertices with the same position must
+    /// have bit-identical positions.
+    ///
+    /// # Errors
+    /// [`Error::SharedPositions`] unless there is one position triangle per triangle.
+    pub fn with_shared_positions(mut self, positions: Vec<[u32; 3]>) -> Result<Self, Error> {
+        if positions.len() != self.triangles.len() {
+            return Err(Error::SharedPositions(positions.len(), self.triangles.len()));
+        }
+        // Renumbered in order of first use, so that projecting them reads the vertices in
+        // buffer order rather than jumping about.
+        let count = positions.iter().flatten().max().map_or(0, |&p| p as usize + 1);
+        let mut renumbered = vec![u32::MAX; count];
+        let mut representatives = Vec::new();
+        let triangles = positions
+            .iter()
+            .zip(&self.triangles)
+            .map(|(corners, vertices)| {
+                [0, 1, 2].map(|k| {
+                    let new = &mut renumbered[corners[k] as usize];
+                    if *new == u32::MAX {
+                        *new = representatives.len() as u32;
+                        representatives.push(vertices[k]);
+                    }
+                    *new
+                })
+            })
+            .collect();
+        self.shared = Some(SharedPositions { triangles, representatives });
+        Ok(self)
     }
 
     /// The vertices.
@@ -48,6 +94,8 @@ pub struct Draw<'a, S: Shader> {
     pub(crate) shader: &'a S,
     pub(crate) vertices: &'a [S::Vertex],
     pub(crate) triangles: &'a [[u32; 3]],
+    /// The buffer's shared positions, if the shader's clip position allows using them.
+    pub(crate) shared: Option<&'a SharedPositions>,
 }
 
 impl<S: Shader> Clone for Draw<'_, S> {
@@ -62,7 +110,8 @@ impl<'a, S: Shader> Draw<'a, S> {
     /// A draw of `buffer`'s triangles with `shader`.
     #[must_use]
     pub fn new(shader: &'a S, buffer: &'a VertexBuffer<S::Vertex>) -> Self {
-        Self { shader, vertices: &buffer.vertices, triangles: &buffer.triangles }
+        let shared = buffer.shared.as_ref().filter(|_| S::POSITION_ONLY);
+        Self { shader, vertices: &buffer.vertices, triangles: &buffer.triangles, shared }
     }
 
     /// The number of triangles.
@@ -134,4 +183,23 @@ pub struct PassStats {
     pub triangle: Duration,
     /// Clearing, rasterization and fragment processing.
     pub raster: Duration,
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn shared_positions_are_numbered_by_first_use() {
+        let buffer = VertexBuffer::new(vec![(); 6], vec![[0, 1, 2], [3, 4, 5]]).unwrap();
+        let shared = buffer.with_shared_positions(vec![[7, 2, 5], [2, 5, 9]]).unwrap().shared.unwrap();
+        assert_eq!(shared.triangles, vec![[0, 1, 2], [1, 2, 3]]);
+        assert_eq!(shared.representatives, vec![0, 1, 2, 5], "the first vertex at each position");
+    }
+
+    #[test]
+    fn shared_positions_must_cover_every_triangle() {
+        let buffer = VertexBuffer::new(vec![(); 3], vec![[0, 1, 2]]).unwrap();
+        assert_eq!(buffer.with_shared_positions(vec![]), Err(Error::SharedPositions(0, 1)));
+    }
 }

@@ -111,6 +111,11 @@ pub trait Shader: Sync {
     /// says `false` and still returns `None` leaves the pixel at the clear colour.)
     const DISCARDS: bool = true;
 
+    /// Whether the clip-space position [`Shader::vertex`] returns depends on nothing but the
+    /// vertex's position, so that vertices a buffer says share a position
+    /// ([`crate::VertexBuffer::with_shared_positions`]) are projected once for all of them.
+    const POSITION_ONLY: bool = false;
+
     /// Fragment processing: the linear RGB colour of one fragment, or `None` to discard it
     /// (no colour and no depth are written).
     fn fragment(&self, fragment: &Fragment<Self::Varyings>) -> Option<Vec3>;

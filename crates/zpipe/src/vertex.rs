@@ -15,6 +15,7 @@ use rayon::prelude::*;
 
 use crate::clip::ClipVolume;
 use crate::framebuffer::PixelRect;
+use crate::pass::SharedPositions;
 use crate::setup::ScreenVertex;
 use crate::shader::{ClipVertex, Shader};
 
@@ -39,11 +40,13 @@ pub struct ShadedVertices<V> {
     pub clip: Vec<ClipVertex<V>>,
     /// The projected positions: for culling, setup and binning.
     pub screen: Vec<ScreenVertex>,
+    /// The projected shared positions ([`SharedPositions`]), if the buffer has them.
+    pub shared_screen: Vec<ScreenVertex>,
 }
 
 impl<V> Default for ShadedVertices<V> {
     fn default() -> Self {
-        Self { clip: Vec::new(), screen: Vec::new() }
+        Self { clip: Vec::new(), screen: Vec::new(), shared_screen: Vec::new() }
     }
 }
 
@@ -67,6 +70,24 @@ pub fn process<S: Shader>(
         .unzip_into_vecs(&mut out.clip, &mut out.screen);
 }
 
+/// Projects every shared position of a buffer once, from a vertex that has it, into
+/// `out.shared_screen`.
+pub fn process_shared<S: Shader>(
+    shader: &S,
+    vertices: &[S::Vertex],
+    shared: &SharedPositions,
+    (volume, viewport): Screen<'_>,
+    out: &mut ShadedVertices<S::Varyings>,
+) {
+    debug_assert!(S::POSITION_ONLY);
+    shared
+        .representatives
+        .par_iter()
+        .with_min_len(VERTICES_PER_TASK)
+        .map(|&v| ScreenVertex::new(shader.vertex(&vertices[v as usize]).position, volume, viewport))
+        .collect_into_vec(&mut out.shared_screen);
+}
+
 /// One draw's vertices after vertex processing, stored or streamed: where the later stages
 /// fetch a shaded vertex.
 pub struct Shaded<'a, S: Shader> {
@@ -76,9 +97,24 @@ pub struct Shaded<'a, S: Shader> {
     pub vertices: &'a [S::Vertex],
     /// The stored output of [`process`], if the buffer was worth storing.
     pub stored: Option<&'a ShadedVertices<S::Varyings>>,
+    /// The buffer's shared positions with their projections ([`process_shared`]), if any.
+    pub shared: Option<(&'a SharedPositions, &'a [ScreenVertex])>,
 }
 
 impl<S: Shader> Shaded<'_, S> {
+    /// The screen vertices of triangle `t`, whose vertex indices are `[a, b, c]`.
+    #[inline]
+    #[must_use]
+    pub fn screen_triangle(&self, t: usize, [a, b, c]: [usize; 3], screen: Screen<'_>) -> [ScreenVertex; 3] {
+        match self.shared {
+            Some((shared, projected)) => {
+                let [a, b, c] = shared.triangles[t].map(|p| p as usize);
+                [projected[a], projected[b], projected[c]]
+            }
+            None => [self.screen(a, screen), self.screen(b, screen), self.screen(c, screen)],
+        }
+    }
+
     /// Vertex `i` in clip space, with its varyings.
     #[inline]
     #[must_use]
@@ -140,8 +176,8 @@ mod tests {
         let screen = (&volume, PixelRect { x0: 0, y0: 0, x1: 320, y1: 200 });
         let mut out = ShadedVertices::default();
         process(&shader, &vertices, screen, &mut out);
-        let stored = Shaded { shader: &shader, vertices: &vertices, stored: Some(&out) };
-        let streamed = Shaded { shader: &shader, vertices: &vertices, stored: None };
+        let stored = Shaded { shader: &shader, vertices: &vertices, stored: Some(&out), shared: None };
+        let streamed = Shaded { shader: &shader, vertices: &vertices, stored: None, shared: None };
         for i in 0..vertices.len() {
             assert_eq!(stored.clip(i), streamed.clip(i));
             assert_eq!(stored.screen(i, screen), streamed.screen(i, screen));

@@ -102,6 +102,8 @@ impl<S: Surface> Shader for PerPixel<S> {
     type Vertex = Vertex;
     type Varyings = SurfacePoint;
     const DISCARDS: bool = false;
+    // The clip position is `spaces.clip · position`.
+    const POSITION_ONLY: bool = true;
 
     fn vertex(&self, v: &Vertex) -> ClipVertex<SurfacePoint> {
         ClipVertex {
@@ -147,6 +149,8 @@ impl<S: Surface> Shader for PerVertex<S> {
     type Vertex = Vertex;
     type Varyings = Vec3;
     const DISCARDS: bool = false;
+    // The clip position is `spaces.clip · position`.
+    const POSITION_ONLY: bool = true;
 
     fn vertex(&self, v: &Vertex) -> ClipVertex<Vec3> {
         let normal = V3::from(self.spaces.normal * v.normal).normalize();
@@ -173,6 +177,8 @@ impl<S: Surface> Shader for PerTriangle<S> {
     type Vertex = FlatVertex;
     type Varyings = Flat<Vec3>;
     const DISCARDS: bool = false;
+    // The clip position is `spaces.clip · position`.
+    const POSITION_ONLY: bool = true;
 
     /// The three vertices of a triangle carry the same centroid and face normal, so they
     /// compute the same colour; `Flat` hands it to every fragment unchanged.
