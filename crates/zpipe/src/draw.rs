@@ -15,6 +15,7 @@
 
 use std::time::Instant;
 
+use prefetch_index::prefetch_index;
 use rayon::prelude::*;
 
 use crate::Error;
@@ -234,7 +235,13 @@ impl<V: Varyings> Pipeline<V> {
                     prepare_tile::<S>(&mut tile, pass.clear);
                     let mut shaded = 0;
                     for (c, chunk) in chunks.iter().enumerate() {
-                        for &t in chunk.bins.tile(index) {
+                        let bin = chunk.bins.tile(index);
+                        for (k, &t) in bin.iter().enumerate() {
+                            // A tile's triangles are scattered through its chunk's set-up:
+                            // ask for the next ones' while this one is drawn.
+                            if let Some(&ahead) = bin.get(k + PREFETCH_AHEAD) {
+                                prefetch_index(&chunk.set_up.triangles, ahead as usize);
+                            }
                             let (t, rect) = (t as usize, tile.rect);
                             let (tri, id) = (&chunk.set_up.triangles[t], triangle_id(c, t));
                             let Some(attrs) = forward(&chunk.set_up, t) else {
@@ -299,6 +306,9 @@ fn gather_interpolants<'a, S: Shader + 'a>(
         }
     }
 }
+
+/// How many triangles of a bin ahead the rasterizer prefetches.
+const PREFETCH_AHEAD: usize = 4;
 
 /// Bits of a triangle id that index into its chunk; the rest number the chunk.
 const ID_INDEX_BITS: u32 = 16;
