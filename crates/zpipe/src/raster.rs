@@ -67,8 +67,14 @@ pub fn resolve_visibility(tri: &TriangleSetup, id: u32, depth_mode: DepthMode, t
     let tiny = rect.x1 - rect.x0 <= MAX_SCALAR_SIDE && rect.y1 - rect.y0 <= MAX_SCALAR_SIDE;
     if tiny || extent(0) > MAX_EXTENT_X8 || extent(1) > MAX_EXTENT_X8 {
         rasterize(tri, rect, |x, y, e| fragment::resolve_visibility(tri, e, id, depth_mode, tile.pixel_mut(x, y)));
-        return;
+    } else {
+        resolve_lanes(tri, rect, id, depth_mode, tile);
     }
+}
+
+/// [`resolve_visibility`] over `rect` in `i32x8` lane groups, for a triangle small enough.
+#[inline(never)]
+fn resolve_lanes(tri: &TriangleSetup, rect: PixelRect, id: u32, depth_mode: DepthMode, tile: &mut Tile<'_>) {
     let edges = tri.edges();
     // Groups start at multiples of LANES from the tile's left edge, so they never leave a row.
     let x_start = rect.x0 - (rect.x0 - tile.rect.x0) % LANES as u32;
