@@ -106,7 +106,7 @@ fn rasterize(c: &mut Criterion) {
     let side = 256;
     let mut framebuffer = Framebuffer::with_tile_size(side, side, side).expect("a valid size");
     let mut group = c.benchmark_group("raster");
-    // 2 and 8 px: the 8-wide path; 128 px: too large for i32 lanes, the scalar path.
+    // 2 px: pixel by pixel; 8 and 32 px: i32 lanes; 128 px: too large for them, i64 scalar.
     for cell in [2, 8, 32, 128] {
         let triangles = raster_triangles(cell, side);
         group.throughput(Throughput::Elements(triangles.len() as u64));

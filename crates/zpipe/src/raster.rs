@@ -8,13 +8,12 @@
 //! every value equals the one [`crate::raster_ref`] computes from scratch.
 
 use wide::bytemuck::cast;
-use wide::{f32x8, i32x8};
+use wide::{f32x4, i32x4};
 
 use crate::fixed::{SUBPIXEL_BITS, SUBPIXEL_ONE, pixel_centre};
 use crate::fragment;
 use crate::framebuffer::{PixelRect, Tile};
 use crate::setup::TriangleSetup;
-use crate::shading::real::LANES;
 use crate::state::DepthMode;
 
 /// Calls `covered(x, y, e)` for every pixel centre in `rect` that `tri` covers.
@@ -39,9 +38,9 @@ pub fn rasterize(tri: &TriangleSetup, rect: PixelRect, mut covered: impl FnMut(u
     }
 }
 
-/// Largest extent, in sub-pixels, of a triangle's vertices on either axis for the 8-wide
+/// Largest extent, in sub-pixels, of a triangle's vertices on either axis for the lane
 /// path. At every pixel centre of its bounding box, widened by up to a lane group on each
-/// side, an edge value is then below `2 · S · (S + 8 px) < 2^30` in magnitude, so it fits
+/// side, an edge value is then below `2 · S · (S + 4 px) < 2^30` in magnitude, so it fits
 /// `i32`, and `i32 → f32` rounds it exactly as `i64 → f32` does.
 const MAX_EXTENT_X8: i32 = 64 << SUBPIXEL_BITS;
 
@@ -50,10 +49,14 @@ const MAX_EXTENT_X8: i32 = 64 << SUBPIXEL_BITS;
 /// bench: −40% for 2-pixel triangles).
 const MAX_SCALAR_SIDE: u32 = 2;
 
-/// Pixel offsets of the lanes of a group.
-const LANE_OFFSETS: [i32; LANES] = [0, 1, 2, 3, 4, 5, 6, 7];
+/// Pixels per lane group: the width of the baseline x86-64 vector unit (SSE2), and about
+/// the width of a small triangle.
+const LANES: usize = 4;
 
-/// Rasterization fused with the visibility pass, eight pixels at a time: for every pixel
+/// Pixel offsets of the lanes of a group.
+const LANE_OFFSETS: [i32; LANES] = [0, 1, 2, 3];
+
+/// Rasterization fused with the visibility pass, four pixels at a time: for every pixel
 /// centre of `tile` that `tri` covers and whose depth passes `depth_mode`, stores `id` (and
 /// the depth, if written). The same result as [`rasterize`] feeding
 /// [`fragment::resolve_visibility`] pixel by pixel, which it does itself for triangles too
@@ -72,35 +75,35 @@ pub fn resolve_visibility(tri: &TriangleSetup, id: u32, depth_mode: DepthMode, t
     }
 }
 
-/// [`resolve_visibility`] over `rect` in `i32x8` lane groups, for a triangle small enough.
+/// [`resolve_visibility`] over `rect` in `i32x4` lane groups, for a triangle small enough.
 #[inline(never)]
 fn resolve_lanes(tri: &TriangleSetup, rect: PixelRect, id: u32, depth_mode: DepthMode, tile: &mut Tile<'_>) {
     let edges = tri.edges();
     // Groups start at multiples of LANES from the tile's left edge, so they never leave a row.
     let x_start = rect.x0 - (rect.x0 - tile.rect.x0) % LANES as u32;
-    let lanes = i32x8::from(LANE_OFFSETS);
+    let lanes = i32x4::from(LANE_OFFSETS);
     let step_x = edges.map(|e| e.dx * SUBPIXEL_ONE);
-    let lane_step = step_x.map(|s| lanes * i32x8::splat(s as i32));
-    let group_step = step_x.map(|s| i32x8::splat(s as i32 * LANES as i32));
-    let min = edges.map(|e| i32x8::splat(e.min as i32 - 1));
-    let (x0, x1) = (i32x8::splat(rect.x0 as i32 - 1), i32x8::splat(rect.x1 as i32));
-    let (inv_area, depth) = (f32x8::splat(tri.inv_area), tri.depth.map(f32x8::splat));
+    let lane_step = step_x.map(|s| lanes * i32x4::splat(s as i32));
+    let group_step = step_x.map(|s| i32x4::splat(s as i32 * LANES as i32));
+    let min = edges.map(|e| i32x4::splat(e.min as i32 - 1));
+    let (x0, x1) = (i32x4::splat(rect.x0 as i32 - 1), i32x4::splat(rect.x1 as i32));
+    let (inv_area, depth) = (f32x4::splat(tri.inv_area), tri.depth.map(f32x4::splat));
     for y in rect.y0..rect.y1 {
         let (cx, cy) = (pixel_centre(i64::from(x_start)), pixel_centre(i64::from(y)));
-        let mut e = [0, 1, 2].map(|i| i32x8::splat(edges[i].at(cx, cy) as i32) + lane_step[i]);
-        let mut xs = lanes + i32x8::splat(x_start as i32);
+        let mut e = [0, 1, 2].map(|i| i32x4::splat(edges[i].at(cx, cy) as i32) + lane_step[i]);
+        let mut xs = lanes + i32x4::splat(x_start as i32);
         let mut offset = tile.offset(x_start, y);
         for _ in (x_start..rect.x1).step_by(LANES) {
             let covered = xs.simd_gt(x0)
                 & x1.simd_gt(xs)
-                & [0, 1, 2].map(|i| e[i].simd_gt(min[i])).iter().fold(i32x8::splat(-1), |m, &c| m & c);
+                & [0, 1, 2].map(|i| e[i].simd_gt(min[i])).iter().fold(i32x4::splat(-1), |m, &c| m & c);
             if covered.to_bitmask() != 0 {
                 let b = e.map(|e| e.round_float() * inv_area);
                 let z = depth[0] * b[0] + depth[1] * b[1] + depth[2] * b[2];
-                write_visible(tile, offset, cast::<i32x8, f32x8>(covered), z, id, depth_mode);
+                write_visible(tile, offset, cast::<i32x4, f32x4>(covered), z, id, depth_mode);
             }
             e = [0, 1, 2].map(|i| e[i] + group_step[i]);
-            xs += i32x8::splat(LANES as i32);
+            xs += i32x4::splat(LANES as i32);
             offset += LANES;
         }
     }
@@ -109,15 +112,15 @@ fn resolve_lanes(tri: &TriangleSetup, rect: PixelRect, id: u32, depth_mode: Dept
 /// The depth test and visibility write of one lane group at `offset`, for the lanes of
 /// `covered` (all bits set in a covered lane).
 #[inline]
-fn write_visible(tile: &mut Tile<'_>, offset: usize, covered: f32x8, z: f32x8, id: u32, depth_mode: DepthMode) {
+fn write_visible(tile: &mut Tile<'_>, offset: usize, covered: f32x4, z: f32x4, id: u32, depth_mode: DepthMode) {
     let group = offset..offset + LANES;
-    let stored = f32x8::from(<[f32; LANES]>::try_from(&tile.depth[group.clone()]).expect("a lane group"));
+    let stored = f32x4::from(<[f32; LANES]>::try_from(&tile.depth[group.clone()]).expect("a lane group"));
     // `z < stored` is false for NaN, as in the scalar test.
     let kept = if depth_mode.test_less { covered & z.simd_lt(stored) } else { covered };
     if depth_mode.write {
         tile.depth[group.clone()].copy_from_slice(&kept.select(z, stored).to_array());
     }
     let visibility: [u32; LANES] = tile.visibility[group.clone()].try_into().expect("a lane group");
-    let visibility = cast::<f32x8, i32x8>(kept).select(i32x8::splat(id as i32), cast(visibility));
-    tile.visibility[group].copy_from_slice(&cast::<i32x8, [u32; LANES]>(visibility));
+    let visibility = cast::<f32x4, i32x4>(kept).select(i32x4::splat(id as i32), cast(visibility));
+    tile.visibility[group].copy_from_slice(&cast::<i32x4, [u32; LANES]>(visibility));
 }
