@@ -26,7 +26,7 @@ pub enum Command {
 }
 
 /// `zpipe render`.
-#[derive(Debug, Args, Default)]
+#[derive(Debug, Args)]
 pub struct RenderArgs {
     /// A scene file (.toml), a mesh (.obj, or builtin:cube|sphere|plane|spot), or nothing for
     /// the built-in default scene. A mesh is centred, scaled to fit the default camera's view
@@ -85,6 +85,19 @@ pub struct RenderArgs {
     /// Tile side in pixels, a power of two in 8..=1024. The image does not depend on it.
     #[arg(long, default_value_t = zpipe::framebuffer::DEFAULT_TILE_SIZE)]
     pub tile_size: u32,
+
+    /// Refuse a render whose estimated memory (framebuffer, meshes, pipeline buffers) is
+    /// above this, instead of running out of memory part-way: "4GiB", "512MiB", "2e9".
+    #[arg(long, default_value = DEFAULT_MEMORY_LIMIT, value_parser = memory_size)]
+    pub memory_limit: u64,
+}
+
+/// The default of `--memory-limit`.
+pub const DEFAULT_MEMORY_LIMIT: &str = "4GiB";
+
+/// A memory size such as "4GiB" or "500MB" in bytes.
+fn memory_size(text: &str) -> Result<u64, String> {
+    parse_size::parse_size(text).map_err(|e| format!("{e} (examples: 4GiB, 512MiB, 2e9)"))
 }
 
 /// A clap parser that accepts exactly the names of an enum's values.

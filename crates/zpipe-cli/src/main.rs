@@ -31,6 +31,9 @@ fn main() -> ExitCode {
 impl RenderArgs {
     /// `zpipe` alone means `zpipe render` with every default.
     fn default_render() -> Self {
-        Cli::parse_from(["zpipe", "render"]).command.map_or_else(Self::default, |Command::Render(a)| a)
+        match Cli::parse_from(["zpipe", "render"]).command {
+            Some(Command::Render(args)) => args,
+            None => unreachable!("the arguments name the render command"),
+        }
     }
 }

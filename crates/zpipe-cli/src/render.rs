@@ -2,7 +2,7 @@
 
 use std::time::Instant;
 
-use zpipe::{Rasterizer, SceneRenderer};
+use zpipe::{MemoryEstimate, Rasterizer, SceneRenderer};
 
 use crate::args::RenderArgs;
 use crate::input;
@@ -13,6 +13,7 @@ pub fn run(args: &RenderArgs) -> Result<(), String> {
     let threads = args.threads.map_or_else(rayon::current_num_threads, usize::from);
     let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().map_err(|e| e.to_string())?;
     let scene = input::scene(args).map_err(|e| e.to_string())?;
+    check_memory(&scene, args.memory_limit)?;
     let rasterizer = if args.rasterizer == "reference" { Rasterizer::Reference } else { Rasterizer::Tiled };
     let mut renderer = SceneRenderer::with_options(&scene, rasterizer, args.tile_size).map_err(|e| e.to_string())?;
 
@@ -44,4 +45,38 @@ pub fn run(args: &RenderArgs) -> Result<(), String> {
         Report { args, width, height, threads, triangles: renderer.triangle_count(), covered, frames, resolve };
     report.print();
     Ok(())
+}
+
+/// Refuses a scene whose estimated memory is above `limit`, saying what takes it.
+fn check_memory(scene: &zpipe::Scene, limit: u64) -> Result<(), String> {
+    let estimate = MemoryEstimate::of(scene);
+    if estimate.total() <= limit {
+        return Ok(());
+    }
+    let (width, height) = (scene.image.width, scene.image.height);
+    Err(format!(
+        "rendering {width}×{height} ({} triangles) needs about {} (image {}, geometry {}), over the memory limit of {}; \
+         raise it with --memory-limit",
+        scene.triangle_count(),
+        Size(estimate.total()),
+        Size(estimate.image),
+        Size(estimate.geometry),
+        Size(limit),
+    ))
+}
+
+/// A byte count for people: "5.2 GiB".
+struct Size(u64);
+
+impl std::fmt::Display for Size {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        const UNITS: [&str; 5] = ["B", "KiB", "MiB", "GiB", "TiB"];
+        let mut value = self.0 as f64;
+        let mut unit = 0;
+        while value >= 1024.0 && unit + 1 < UNITS.len() {
+            value /= 1024.0;
+            unit += 1;
+        }
+        if unit == 0 { write!(f, "{} B", self.0) } else { write!(f, "{value:.1} {}", UNITS[unit]) }
+    }
 }

@@ -85,6 +85,7 @@ fn json_reports_one_object_with_the_documented_fields() {
         "median_ms",
         "min_ms",
         "max_ms",
+        "first_ms",
         "covered_pixels",
         "output",
     ] {
@@ -195,9 +196,14 @@ fn bad_scenes_name_the_key() {
 #[test]
 fn usage_errors_exit_with_2() {
     let sandbox = Sandbox::new();
-    for args in
-        [&["--width", "0"][..], &["--height", "16385"], &["--shader", "toon"], &["--threads", "0"], &["--bogus"]]
-    {
+    for args in [
+        &["--width", "0"][..],
+        &["--height", "16385"],
+        &["--shader", "toon"],
+        &["--threads", "0"],
+        &["--bogus"],
+        &["--memory-limit", "4XB"],
+    ] {
         let (code, stderr) = sandbox.fail(args);
         assert_eq!(code, 2, "{args:?}: {stderr}");
     }
@@ -211,4 +217,18 @@ fn help_is_there_for_every_subcommand() {
         assert!(out.status.success());
         assert!(String::from_utf8_lossy(&out.stdout).contains("Usage: zpipe"));
     }
+}
+
+#[test]
+fn a_render_over_the_memory_limit_is_refused_before_it_starts() {
+    let sandbox = Sandbox::new();
+    assert_eq!(
+        runtime_error(&sandbox, &["--width", "16384", "--height", "16384"]),
+        "rendering 16384×16384 (5856 triangles) needs about 5.8 GiB (image 5.8 GiB, geometry 1.9 MiB), over the \
+         memory limit of 4.0 GiB; raise it with --memory-limit"
+    );
+    let message = runtime_error(&sandbox, &["--width", "1920", "--height", "1080", "--memory-limit", "20MiB"]);
+    assert!(message.ends_with("over the memory limit of 20.0 MiB; raise it with --memory-limit"), "{message}");
+    let out = sandbox.run(&["render", "--width", "1920", "--height", "1080", "--memory-limit", "1GiB", "-o", "a.png"]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
 }

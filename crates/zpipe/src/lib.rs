@@ -29,6 +29,7 @@
 //! window space (y up), and image row 0 at the top.
 
 pub mod bin;
+pub mod budget;
 pub mod camera;
 pub mod clip;
 pub mod draw;
@@ -52,6 +53,7 @@ pub mod state;
 pub mod transform;
 pub mod vertex;
 
+pub use budget::MemoryEstimate;
 pub use camera::{Camera, CameraError};
 pub use draw::{Draw, Order, Pass, PassStats, Pipeline, Rasterizer, TriangleRef, VertexBuffer};
 pub use error::Error;

@@ -1,0 +1,75 @@
+//! How much memory rendering a scene takes, estimated before anything is allocated, so that
+//! a caller can refuse a job that would not fit instead of being killed half-way.
+//!
+//! The estimate counts what grows with the image and with the meshes: the framebuffer
+//! (colour, depth, visibility), the 8-bit output, each object's vertex buffer and shaded
+//! vertices, and the per-triangle set-up, bins and painter's order. It is an upper bound
+//! for the pipeline's own buffers, not counting what the mesh itself takes.
+
+use std::mem::size_of;
+
+use glam::Vec3;
+
+use crate::mesh::{FlatVertex, Vertex};
+use crate::scene::{Frequency, Scene};
+use crate::setup::{ScreenVertex, Source, TriangleSetup};
+
+/// Bytes per framebuffer pixel: linear RGB colour, depth and visibility.
+pub const FRAMEBUFFER_BYTES_PER_PIXEL: u64 = (size_of::<Vec3>() + size_of::<f32>() + size_of::<u32>()) as u64;
+
+/// Bytes per pixel of the 8-bit RGB output.
+pub const OUTPUT_BYTES_PER_PIXEL: u64 = 3;
+
+/// Bytes a shaded, stored vertex takes at most (clip position, varyings, screen vertex).
+const SHADED_VERTEX_BYTES: u64 = (16 + 2 * size_of::<Vec3>() + size_of::<ScreenVertex>()) as u64;
+
+/// Bytes per triangle after setup: coverage, the source of its interpolants, a bin entry
+/// (most triangles fall in one tile) and a painter's-order entry.
+const TRIANGLE_BYTES: u64 =
+    (size_of::<TriangleSetup>() + size_of::<Source>() + size_of::<u32>() + 2 * size_of::<u32>()) as u64;
+
+/// What rendering a scene needs, in bytes.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct MemoryEstimate {
+    /// Framebuffer and 8-bit output.
+    pub image: u64,
+    /// Vertex buffers, shaded vertices and per-triangle pipeline data of every object.
+    pub geometry: u64,
+}
+
+impl MemoryEstimate {
+    /// The estimate for `scene`.
+    #[must_use]
+    pub fn of(scene: &Scene) -> Self {
+        let pixels = u64::from(scene.image.width) * u64::from(scene.image.height) * u64::from(scene.image.samples);
+        let image = pixels * (FRAMEBUFFER_BYTES_PER_PIXEL + OUTPUT_BYTES_PER_PIXEL);
+        let flat = scene.render.frequency == Frequency::Flat;
+        // At worst three vertices per triangle (face normals, flat shading), each stored.
+        let vertex = if flat { size_of::<FlatVertex>() } else { size_of::<Vertex>() } as u64;
+        let per_triangle = 3 * (vertex + SHADED_VERTEX_BYTES) + TRIANGLE_BYTES;
+        let geometry = scene.objects.iter().map(|o| o.mesh.triangles().len() as u64 * per_triangle).sum();
+        Self { image, geometry }
+    }
+
+    /// The whole estimate.
+    #[must_use]
+    pub fn total(&self) -> u64 {
+        self.image + self.geometry
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use std::sync::Arc;
+
+    use super::*;
+    use crate::{Object, shapes};
+
+    #[test]
+    fn the_image_part_is_twenty_three_bytes_a_pixel() {
+        let mut scene = Scene::new(vec![Object::new(Arc::new(shapes::cube()))]);
+        (scene.image.width, scene.image.height) = (1920, 1080);
+        assert_eq!(MemoryEstimate::of(&scene).image, 1920 * 1080 * 23);
+        assert!(MemoryEstimate::of(&scene).geometry > 0);
+    }
+}
