@@ -27,12 +27,21 @@ pub fn write_png(path: &Path, width: u32, height: u32, rgb: &[u8]) -> Result<(),
         Some(p) if !p.as_os_str().is_empty() => p,
         _ => Path::new("."),
     };
-    let mut tmp = temp_builder().tempfile_in(dir).map_err(io)?;
+    // tempfile's error names its random temporary file; the user wants the folder's reason.
+    let mut tmp = temp_builder().tempfile_in(dir).map_err(|e| io(cannot_create(&e)))?;
     encode(path, std::io::BufWriter::new(tmp.as_file_mut()), width, height, rgb)?;
     tmp.as_file_mut().flush().map_err(io)?;
     tmp.as_file().sync_all().map_err(io)?;
     tmp.persist(path).map_err(|e| io(e.error))?;
     Ok(())
+}
+
+/// Why the output's folder takes no new file, without tempfile's path of the attempt.
+fn cannot_create(e: &std::io::Error) -> std::io::Error {
+    // tempfile appends ` at path "…/.zpipe-XXXXXX.png.tmp"` to the system's reason.
+    let message = e.to_string();
+    let reason = message.split(" at path ").next().unwrap_or(&message);
+    std::io::Error::new(e.kind(), format!("cannot create a file in its folder: {reason}"))
 }
 
 /// Encodes `rgb` as an 8-bit RGB PNG into `out`; `path` names it in errors.

@@ -119,11 +119,17 @@ fn survey_faces(bytes: &[u8]) -> Result<Survey, (usize, String)> {
             Some(b"vt") => seen[1] += 1,
             Some(b"vn") => seen[2] += 1,
             Some(b"f") => {
-                let corners: Vec<&[u8]> = words.collect();
-                if corners.len() < 3 {
-                    return Err((number, format!("a face needs at least 3 vertices, this one has {}", corners.len())));
+                let corners = words.clone().count();
+                if corners < 3 {
+                    return Err((number, format!("a face needs at least 3 vertices, this one has {corners}")));
                 }
-                for corner in corners {
+                if corners > MAX_FACE_VERTICES {
+                    return Err((
+                        number,
+                        format!("a face with {corners} vertices; at most {MAX_FACE_VERTICES} are supported"),
+                    ));
+                }
+                for corner in words {
                     let parts: Vec<&[u8]> = corner.split(|&b| b == b'/').collect();
                     every_face_has_tex_coords &= parts.get(1).is_some_and(|p| !p.is_empty());
                     every_face_has_normals &= parts.get(2).is_some_and(|p| !p.is_empty());
@@ -137,6 +143,11 @@ fn survey_faces(bytes: &[u8]) -> Result<Survey, (usize, String)> {
     }
     Ok(Survey { every_face_has_normals, every_face_has_tex_coords })
 }
+
+/// The most vertices a face may have. Meshes are made of triangles and quads; a polygon
+/// beyond this is a broken or hostile file, and would fan into as many triangles piled on
+/// each other (a face of 10⁷ vertices took nine minutes to draw).
+const MAX_FACE_VERTICES: usize = 1 << 16;
 
 const ELEMENT_NAMES: [&str; 3] = ["vertex", "texture coordinate", "normal"];
 

@@ -1,0 +1,84 @@
+//! Properties a trusted rasterizer promises beyond matching the oracle: closed meshes have
+//! no cracks and no double hits, and a z-buffered image does not depend on the order the
+//! triangles come in.
+
+mod common;
+
+use glam::{Mat4, Vec3, Vec4};
+use proptest::prelude::*;
+use zpipe::camera::Camera;
+use zpipe::{CullMode, RasterState, Rasterizer, shapes};
+
+use common::{ClipTriangle, RASTERIZERS, Rng, bit_difference, coverage_counts, mask_text, render_tagged};
+
+const SIZE: (u32, u32) = (96, 72);
+
+/// The built-in sphere (a closed, convex mesh) in clip space, turned by `angle` about y
+/// and `tilt` about x and scaled by `scale`, seen by the default camera.
+fn sphere_in_clip_space(angle: f32, tilt: f32, scale: f32) -> Vec<ClipTriangle> {
+    let camera = Camera::default();
+    let aspect = f64::from(SIZE.0) / f64::from(SIZE.1);
+    let model = Mat4::from_rotation_y(angle) * Mat4::from_rotation_x(tilt) * Mat4::from_scale(Vec3::splat(scale));
+    let mvp = (camera.projection(aspect) * camera.view()).as_mat4() * model;
+    let mesh = shapes::sphere();
+    let positions = mesh.positions();
+    mesh.triangles().iter().map(|t| t.map(|i| mvp * positions[i as usize].extend(1.0))).collect()
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(24))]
+
+    /// Front faces of a closed convex mesh cover each pixel at most once, and front and
+    /// back faces together exactly twice inside the silhouette: no cracks, no double hits.
+    #[test]
+    fn a_closed_convex_mesh_covers_each_pixel_once_from_the_front_and_twice_in_all(
+        angle in 0.0f32..6.3,
+        tilt in -1.5f32..1.5,
+        scale in 0.5f32..4.0,
+        tile_size in prop::sample::select(vec![8u32, 16, 64]),
+    ) {
+        let triangles = sphere_in_clip_space(angle, tilt, scale);
+        for rasterizer in RASTERIZERS {
+            let front = coverage_counts(&triangles, SIZE, tile_size, rasterizer, CullMode::Back);
+            let back = coverage_counts(&triangles, SIZE, tile_size, rasterizer, CullMode::Front);
+            let all = coverage_counts(&triangles, SIZE, tile_size, rasterizer, CullMode::None);
+            prop_assert!(front.iter().all(|&n| n <= 1), "front layer hit twice:\n{}", mask_text(&front, SIZE.0));
+            prop_assert_eq!(&front, &back, "front and back silhouettes differ");
+            prop_assert!(all.iter().all(|&n| n == 0 || n == 2), "a crack or a double hit:\n{}", mask_text(&all, SIZE.0));
+            prop_assert!(front.iter().any(|&n| n == 1), "the sphere is in view");
+        }
+    }
+
+    /// Shuffling the triangles of a z-buffered scene changes nothing, as long as no two
+    /// triangles have the same depth at a pixel (random triangles never do).
+    #[test]
+    fn a_z_buffered_image_does_not_depend_on_triangle_order(seed in any::<u64>(), count in 2usize..60) {
+        let mut rng = Rng::new(seed);
+        let triangles: Vec<ClipTriangle> = (0..count)
+            .map(|_| {
+                let centre = Vec4::new(rng.range(-0.8, 0.8), rng.range(-0.8, 0.8), rng.range(-0.9, 0.9), 1.0);
+                [0; 3].map(|_| centre + Vec4::new(rng.range(-0.5, 0.5), rng.range(-0.5, 0.5), rng.range(-0.3, 0.3), 0.0))
+            })
+            .collect();
+        let mut shuffled: Vec<(usize, ClipTriangle)> = triangles.iter().copied().enumerate().collect();
+        for i in (1..shuffled.len()).rev() {
+            shuffled.swap(i, (rng.next_u64() % (i as u64 + 1)) as usize);
+        }
+        // The tag shader colours each fragment with its triangle's index: keep the ids.
+        let reordered: Vec<ClipTriangle> = shuffled.iter().map(|&(_, t)| t).collect();
+        let state = RasterState::Z_BUFFER;
+        let a = render_tagged(&triangles, SIZE, 16, Rasterizer::Tiled, state);
+        let b = render_tagged(&reordered, SIZE, 16, Rasterizer::Tiled, state);
+        for y in 0..SIZE.1 {
+            for x in 0..SIZE.0 {
+                prop_assert_eq!(a.depth(x, y).to_bits(), b.depth(x, y).to_bits(), "depth at ({}, {})", x, y);
+                let (ida, idb) = (a.color(x, y).x.abs(), b.color(x, y).x.abs());
+                let expected = if ida == 0.0 { 0.0 } else { (shuffled.iter().position(|&(i, _)| i + 1 == ida as usize).unwrap() + 1) as f32 };
+                prop_assert_eq!(idb, expected, "the same triangle shows at ({}, {})", x, y);
+            }
+        }
+        // Drawn in the same order again, it is the same frame, bit for bit.
+        let again = render_tagged(&triangles, SIZE, 16, Rasterizer::Tiled, state);
+        prop_assert!(bit_difference(&a, &again).is_none());
+    }
+}
