@@ -45,7 +45,7 @@ proptest! {
             prop_assert!(front.iter().all(|&n| n <= 1), "front layer hit twice:\n{}", mask_text(&front, SIZE.0));
             prop_assert_eq!(&front, &back, "front and back silhouettes differ");
             prop_assert!(all.iter().all(|&n| n == 0 || n == 2), "a crack or a double hit:\n{}", mask_text(&all, SIZE.0));
-            prop_assert!(front.iter().any(|&n| n == 1), "the sphere is in view");
+            prop_assert!(front.contains(&1), "the sphere is in view");
         }
     }
 
