@@ -92,19 +92,74 @@ fn write_obj(dir: &Path, name: &str, write: impl FnOnce(&mut dyn Write)) -> Path
     path
 }
 
-#[test]
-fn a_face_with_ten_million_vertices_is_refused() {
-    let dir = tempfile::tempdir().expect("a temporary folder");
-    write_obj(dir.path(), "huge_face.obj", |f| {
+/// A face line of `corners` one-digit indices into three vertices.
+fn huge_face(dir: &Path, name: &str, corners: u32) {
+    write_obj(dir, name, |f| {
         f.write_all(b"v 0 0 0\nv 1 0 0\nv 0 1 0\nf").expect("write");
-        for i in 0..10_000_000u32 {
+        for i in 0..corners {
             write!(f, " {}", i % 3 + 1).expect("write");
         }
         f.write_all(b"\n").expect("write");
     });
-    let args = ["huge_face.obj"];
-    assert_eq!(
-        failure(&args, render(dir.path(), &args)),
-        "zpipe: error: huge_face.obj:4: a face with 10000000 vertices; at most 65536 are supported"
-    );
+}
+
+#[test]
+fn faces_with_too_many_vertices_are_refused() {
+    let dir = tempfile::tempdir().expect("a temporary folder");
+    huge_face(dir.path(), "big_face.obj", 100_000);
+    huge_face(dir.path(), "huge_face.obj", 10_000_000);
+    let expected = [
+        ("big_face.obj", "big_face.obj:4: a face with 100000 vertices; at most 65536 are supported"),
+        // 20 MB on one line: refused before it is held in memory.
+        ("huge_face.obj", "huge_face.obj:4: line longer than 16 MiB"),
+    ];
+    for (name, message) in expected {
+        assert_eq!(failure(&[name], render(dir.path(), &[name])), format!("zpipe: error: {message}"));
+    }
+}
+
+/// Peak resident memory of `zpipe render ARGS` in `dir`, in KiB, and its stderr, if GNU time
+/// is there to measure it (it is on the Debian machines this runs on).
+fn peak_memory_kib(dir: &Path, args: &[&str]) -> Option<(u64, String)> {
+    let time = Path::new("/usr/bin/time");
+    if !time.exists() {
+        eprintln!("no /usr/bin/time: peak memory not checked");
+        return None;
+    }
+    let out = Command::new(time)
+        .args(["-f", "peak %M"])
+        .arg(env!("CARGO_BIN_EXE_zpipe"))
+        .arg("render")
+        .args(args)
+        .current_dir(dir)
+        .output()
+        .expect("run zpipe under time");
+    let stderr = String::from_utf8_lossy(&out.stderr).into_owned();
+    let peak = stderr.lines().find_map(|l| l.strip_prefix("peak ")).and_then(|n| n.trim().parse().ok())?;
+    Some((peak, stderr))
+}
+
+#[test]
+fn a_gigabyte_of_whitespace_is_streamed_in_bounded_memory() {
+    const GIB: usize = 1 << 30;
+    let dir = tempfile::tempdir().expect("a temporary folder");
+    // Blank lines of 4 KiB, and the same gigabyte as one line.
+    let line = [vec![b' '; 4095], vec![b'\n']].concat();
+    write_obj(dir.path(), "blank_lines.obj", |f| {
+        (0..GIB / line.len()).for_each(|_| f.write_all(&line).expect("write"))
+    });
+    let spaces = vec![b' '; 1 << 20];
+    write_obj(dir.path(), "one_line.obj", |f| {
+        (0..GIB / spaces.len()).for_each(|_| f.write_all(&spaces).expect("write"))
+    });
+    for (name, message) in [
+        ("blank_lines.obj", "blank_lines.obj: no triangles (no face has 3 or more vertices)"),
+        ("one_line.obj", "one_line.obj:1: line longer than 16 MiB"),
+    ] {
+        let args = [name, "-o", "out.png"];
+        assert_eq!(failure(&[name], render(dir.path(), &[name])), format!("zpipe: error: {message}"));
+        if let Some((peak, stderr)) = peak_memory_kib(dir.path(), &args) {
+            assert!(peak < 128 * 1024, "{name}: {peak} KiB at peak for a 1 GiB file: {stderr}");
+        }
+    }
 }

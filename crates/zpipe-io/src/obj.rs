@@ -9,7 +9,8 @@
 //! count is that line), and a face survey checks every face's arity and indices before
 //! `tobj` runs.
 
-use std::io::{BufRead, Read};
+use std::fs::File;
+use std::io::{BufRead, BufReader, Read};
 use std::path::Path;
 
 use glam::{Vec2, Vec3};
@@ -17,14 +18,14 @@ use zpipe::{Mesh, MeshError};
 
 use crate::Error;
 
-/// Loads the OBJ file at `path`.
+/// Loads the OBJ file at `path`, streaming it: whatever the file holds, memory stays bounded
+/// by the mesh it describes (and one line, at most [`MAX_LINE_BYTES`]).
 ///
 /// # Errors
 /// [`Error::Io`] if it cannot be read, [`Error::Syntax`] with the line of the first bad
 /// statement, [`Error::Mesh`] for a mesh without triangles or with non-finite coordinates.
 pub fn load(path: &Path) -> Result<Mesh, Error> {
-    let bytes = std::fs::read(path).map_err(|e| Error::io(path, e))?;
-    parse(&bytes, path)
+    parse_from(|| File::open(path).map(|f| BufReader::with_capacity(READ_BUFFER_BYTES, f)), path)
 }
 
 /// Parses OBJ text; `file` names it in errors.
@@ -32,13 +33,25 @@ pub fn load(path: &Path) -> Result<Mesh, Error> {
 /// # Errors
 /// As [`load`], without the I/O.
 pub fn parse(bytes: &[u8], file: &Path) -> Result<Mesh, Error> {
-    let survey = survey_faces(bytes).map_err(|(line, message)| Error::Syntax { file: file.into(), line, message })?;
+    parse_from(|| Ok(bytes), file)
+}
+
+/// Parses the OBJ text that `open` reads, afresh for each of the passes: element counts,
+/// the face survey, then `tobj` itself (and, for an error, a search for its line).
+fn parse_from<R: BufRead>(open: impl Fn() -> std::io::Result<R>, file: &Path) -> Result<Mesh, Error> {
+    let fail = |failure: Failure| match failure {
+        Failure::Io(e) => Error::io(file, e),
+        Failure::Syntax(line, message) => Error::Syntax { file: file.into(), line, message },
+    };
+    let reader = || open().map_err(Failure::Io).map_err(fail);
+    let total = count_elements(reader()?).map_err(fail)?;
+    let survey = survey_faces(reader()?, total).map_err(fail)?;
     let options =
         tobj::LoadOptions { triangulate: true, ignore_points: true, ignore_lines: true, ..Default::default() };
-    let mut reader = LineCounter::new(bytes);
-    let (models, _materials) = tobj::load_obj_buf(&mut reader, &options, |_| Err(tobj::LoadError::OpenFileFailed))
-        .map_err(|e| Error::Syntax { file: file.into(), line: reader.line(), message: describe(e) })?;
-    let mesh_error = |e: MeshError| mesh_error(bytes, file, e);
+    let mut counter = LineCounter::new(reader()?);
+    let (models, _materials) = tobj::load_obj_buf(&mut counter, &options, |_| Err(tobj::LoadError::OpenFileFailed))
+        .map_err(|e| Error::Syntax { file: file.into(), line: counter.line(), message: describe(e) })?;
+    let mesh_error = |e: MeshError| mesh_error(reader(), file, e);
 
     let mut mesh = Merged::default();
     for model in &models {
@@ -52,6 +65,43 @@ pub fn parse(bytes: &[u8], file: &Path) -> Result<Mesh, Error> {
         result = result.with_tex_coords(mesh.tex_coords, mesh.tex_coord_triangles).map_err(mesh_error)?;
     }
     Ok(result)
+}
+
+/// Bytes read from a file at a time.
+const READ_BUFFER_BYTES: usize = 1 << 16;
+
+/// The longest line read. OBJ lines are short — a vertex, a face of a few corners; a longer
+/// one is a broken or hostile file, refused before it is held in memory.
+pub const MAX_LINE_BYTES: usize = 16 << 20;
+
+/// Why a pass over the lines stopped.
+enum Failure {
+    /// Reading failed.
+    Io(std::io::Error),
+    /// Line `.0` is wrong: `.1`.
+    Syntax(usize, String),
+}
+
+/// Calls `f` with every line of `reader` (without its newline) and its 1-based number, until
+/// `f` fails; refuses a line longer than [`MAX_LINE_BYTES`] without reading all of it.
+fn for_each_line<R: BufRead>(
+    mut reader: R,
+    mut f: impl FnMut(usize, &[u8]) -> Result<(), String>,
+) -> Result<(), Failure> {
+    let mut buf = Vec::new();
+    for number in 1.. {
+        buf.clear();
+        let limit = MAX_LINE_BYTES as u64 + 1;
+        if (&mut reader).take(limit).read_until(b'\n', &mut buf).map_err(Failure::Io)? == 0 {
+            break;
+        }
+        let line = buf.strip_suffix(b"\n").unwrap_or(&buf);
+        if line.len() > MAX_LINE_BYTES {
+            return Err(Failure::Syntax(number, format!("line longer than {} MiB", MAX_LINE_BYTES >> 20)));
+        }
+        f(number, line).map_err(|message| Failure::Syntax(number, message))?;
+    }
+    Ok(())
 }
 
 /// The models (`o` and `g` groups) of a file, appended into one mesh.
@@ -107,12 +157,12 @@ struct Survey {
 }
 
 /// Checks every `f` statement: at least three vertices, and every index in range (OBJ
-/// indices start at 1; negative ones count back from the last element defined so far).
-fn survey_faces(bytes: &[u8]) -> Result<Survey, (usize, String)> {
-    let total = count_elements(bytes);
+/// indices start at 1; negative ones count back from the last element defined so far) of
+/// the `total` elements of each kind.
+fn survey_faces(reader: impl BufRead, total: [usize; 3]) -> Result<Survey, Failure> {
     let mut seen = [0usize; 3];
     let (mut every_face_has_normals, mut every_face_has_tex_coords) = (true, true);
-    for (number, line) in lines(bytes) {
+    for_each_line(reader, |_, line| {
         let mut words = line.split(|b| b.is_ascii_whitespace()).filter(|w| !w.is_empty());
         match words.next() {
             Some(b"v") => seen[0] += 1,
@@ -121,26 +171,24 @@ fn survey_faces(bytes: &[u8]) -> Result<Survey, (usize, String)> {
             Some(b"f") => {
                 let corners = words.clone().count();
                 if corners < 3 {
-                    return Err((number, format!("a face needs at least 3 vertices, this one has {corners}")));
+                    return Err(format!("a face needs at least 3 vertices, this one has {corners}"));
                 }
                 if corners > MAX_FACE_VERTICES {
-                    return Err((
-                        number,
-                        format!("a face with {corners} vertices; at most {MAX_FACE_VERTICES} are supported"),
-                    ));
+                    return Err(format!("a face with {corners} vertices; at most {MAX_FACE_VERTICES} are supported"));
                 }
                 for corner in words {
                     let parts: Vec<&[u8]> = corner.split(|&b| b == b'/').collect();
                     every_face_has_tex_coords &= parts.get(1).is_some_and(|p| !p.is_empty());
                     every_face_has_normals &= parts.get(2).is_some_and(|p| !p.is_empty());
                     for (kind, part) in parts.iter().enumerate().take(3).filter(|(_, p)| !p.is_empty()) {
-                        check_index(part, kind, seen[kind], total[kind]).map_err(|m| (number, m))?;
+                        check_index(part, kind, seen[kind], total[kind])?;
                     }
                 }
             }
             _ => {}
         }
-    }
+        Ok(())
+    })?;
     Ok(Survey { every_face_has_normals, every_face_has_tex_coords })
 }
 
@@ -170,9 +218,9 @@ fn check_index(text: &[u8], kind: usize, seen: usize, total: usize) -> Result<()
 }
 
 /// The number of `v`, `vt` and `vn` statements in the file.
-fn count_elements(bytes: &[u8]) -> [usize; 3] {
+fn count_elements(reader: impl BufRead) -> Result<[usize; 3], Failure> {
     let mut counts = [0; 3];
-    for (_, line) in lines(bytes) {
+    for_each_line(reader, |_, line| {
         let head = line.split(|b| b.is_ascii_whitespace()).find(|w| !w.is_empty());
         match head {
             Some(b"v") => counts[0] += 1,
@@ -180,29 +228,32 @@ fn count_elements(bytes: &[u8]) -> [usize; 3] {
             Some(b"vn") => counts[2] += 1,
             _ => {}
         }
-    }
-    counts
-}
-
-/// Lines with their 1-based numbers.
-fn lines(bytes: &[u8]) -> impl Iterator<Item = (usize, &[u8])> {
-    bytes.split(|&b| b == b'\n').enumerate().map(|(i, l)| (i + 1, l))
+        Ok(())
+    })?;
+    Ok(counts)
 }
 
 /// The first `v` line with a coordinate that parses as NaN or infinity.
-fn first_non_finite_vertex_line(bytes: &[u8]) -> Option<usize> {
-    lines(bytes).find_map(|(number, line)| {
-        let text = std::str::from_utf8(line).ok()?;
+fn first_non_finite_vertex_line(reader: impl BufRead) -> Option<usize> {
+    let mut found = None;
+    // The pass stops at the first such line, through its one "error".
+    let _ = for_each_line(reader, |number, line| {
+        let text = std::str::from_utf8(line).unwrap_or("");
         let mut words = text.split_whitespace();
-        (words.next() == Some("v") && words.take(3).any(|w| w.parse::<f32>().is_ok_and(|x| !x.is_finite())))
-            .then_some(number)
-    })
+        let bad = words.next() == Some("v") && words.take(3).any(|w| w.parse::<f32>().is_ok_and(|x| !x.is_finite()));
+        if bad {
+            found = Some(number);
+            return Err(String::new());
+        }
+        Ok(())
+    });
+    found
 }
 
-/// A mesh-level error, with a line where one can be found.
-fn mesh_error(bytes: &[u8], file: &Path, e: MeshError) -> Error {
-    let line = match e {
-        MeshError::NonFinitePosition { .. } => first_non_finite_vertex_line(bytes),
+/// A mesh-level error, with a line where one can be found (in the text `reader` reads).
+fn mesh_error<R: BufRead>(reader: Result<R, Error>, file: &Path, e: MeshError) -> Error {
+    let line = match (&e, reader) {
+        (MeshError::NonFinitePosition { .. }, Ok(reader)) => first_non_finite_vertex_line(reader),
         _ => None,
     };
     match (line, e) {
@@ -231,14 +282,14 @@ fn describe(e: tobj::LoadError) -> String {
 }
 
 /// A reader that counts the lines `tobj` has consumed, to say where it stopped.
-pub struct LineCounter<'a> {
-    inner: &'a [u8],
+pub struct LineCounter<R> {
+    inner: R,
     newlines: usize,
     last: u8,
 }
 
-impl<'a> LineCounter<'a> {
-    fn new(inner: &'a [u8]) -> Self {
+impl<R: BufRead> LineCounter<R> {
+    fn new(inner: R) -> Self {
         Self { inner, newlines: 0, last: b'\n' }
     }
 
@@ -248,25 +299,29 @@ impl<'a> LineCounter<'a> {
     }
 }
 
-impl Read for LineCounter<'_> {
+impl<R: BufRead> Read for LineCounter<R> {
     fn read(&mut self, buf: &mut [u8]) -> std::io::Result<usize> {
-        let n = self.inner.len().min(buf.len());
-        buf[..n].copy_from_slice(&self.inner[..n]);
+        let available = self.fill_buf()?;
+        let n = available.len().min(buf.len());
+        buf[..n].copy_from_slice(&available[..n]);
         self.consume(n);
         Ok(n)
     }
 }
 
-impl BufRead for LineCounter<'_> {
+impl<R: BufRead> BufRead for LineCounter<R> {
     fn fill_buf(&mut self) -> std::io::Result<&[u8]> {
-        Ok(self.inner)
+        self.inner.fill_buf()
     }
 
     fn consume(&mut self, amount: usize) {
-        let (taken, rest) = self.inner.split_at(amount);
-        self.newlines += taken.iter().filter(|&&b| b == b'\n').count();
-        self.last = taken.last().copied().unwrap_or(self.last);
-        self.inner = rest;
+        // The bytes being consumed are still in the buffer: no read happens here.
+        if let Ok(buffered) = self.inner.fill_buf() {
+            let taken = &buffered[..amount.min(buffered.len())];
+            self.newlines += taken.iter().filter(|&&b| b == b'\n').count();
+            self.last = taken.last().copied().unwrap_or(self.last);
+        }
+        self.inner.consume(amount);
     }
 }
 
