@@ -158,30 +158,36 @@ struct Survey {
 
 /// Checks every `f` statement: at least three vertices, and every index in range (OBJ
 /// indices start at 1; negative ones count back from the last element defined so far) of
-/// the `total` elements of each kind.
+/// the `total` elements of each kind. `tobj` reads an `l` statement exactly as an `f`, and
+/// keeps one of three or more points as a polygon, so those are checked the same way.
 fn survey_faces(reader: impl BufRead, total: [usize; 3]) -> Result<Survey, Failure> {
     let mut seen = [0usize; 3];
     let (mut every_face_has_normals, mut every_face_has_tex_coords) = (true, true);
     for_each_line(reader, |_, line| {
-        let mut words = line.split(|b| b.is_ascii_whitespace()).filter(|w| !w.is_empty());
+        let line = String::from_utf8_lossy(line);
+        let mut words = statement_words(&line);
         match words.next() {
-            Some(b"v") => seen[0] += 1,
-            Some(b"vt") => seen[1] += 1,
-            Some(b"vn") => seen[2] += 1,
-            Some(b"f") => {
+            Some("v") => seen[0] += 1,
+            Some("vt") => seen[1] += 1,
+            Some("vn") => seen[2] += 1,
+            Some(keyword @ ("f" | "l")) => {
                 let corners = words.clone().count();
                 if corners < 3 {
+                    if keyword == "l" {
+                        return Ok(()); // a point or a line: tobj ignores it
+                    }
                     return Err(format!("a face needs at least 3 vertices, this one has {corners}"));
                 }
                 if corners > MAX_FACE_VERTICES {
-                    return Err(format!("a face with {corners} vertices; at most {MAX_FACE_VERTICES} are supported"));
+                    let what = if keyword == "f" { "face" } else { "line" };
+                    return Err(format!("a {what} with {corners} vertices; at most {MAX_FACE_VERTICES} are supported"));
                 }
                 for corner in words {
-                    let parts: Vec<&[u8]> = corner.split(|&b| b == b'/').collect();
+                    let parts: Vec<&str> = corner.split('/').collect();
                     every_face_has_tex_coords &= parts.get(1).is_some_and(|p| !p.is_empty());
                     every_face_has_normals &= parts.get(2).is_some_and(|p| !p.is_empty());
                     for (kind, part) in parts.iter().enumerate().take(3).filter(|(_, p)| !p.is_empty()) {
-                        check_index(part, kind, seen[kind], total[kind])?;
+                        check_index(part.as_bytes(), kind, seen[kind], total[kind])?;
                     }
                 }
             }
@@ -221,16 +227,21 @@ fn check_index(text: &[u8], kind: usize, seen: usize, total: usize) -> Result<()
 fn count_elements(reader: impl BufRead) -> Result<[usize; 3], Failure> {
     let mut counts = [0; 3];
     for_each_line(reader, |_, line| {
-        let head = line.split(|b| b.is_ascii_whitespace()).find(|w| !w.is_empty());
-        match head {
-            Some(b"v") => counts[0] += 1,
-            Some(b"vt") => counts[1] += 1,
-            Some(b"vn") => counts[2] += 1,
+        match statement_words(&String::from_utf8_lossy(line)).next() {
+            Some("v") => counts[0] += 1,
+            Some("vt") => counts[1] += 1,
+            Some("vn") => counts[2] += 1,
             _ => {}
         }
         Ok(())
     })?;
     Ok(counts)
+}
+
+/// The words of a statement, split as `tobj` splits them (at any Unicode whitespace, which
+/// includes vertical tabs and no-break spaces), so that the passes see the statements it sees.
+fn statement_words(line: &str) -> std::str::SplitWhitespace<'_> {
+    line.split_whitespace()
 }
 
 /// The first `v` line with a coordinate that parses as NaN or infinity.

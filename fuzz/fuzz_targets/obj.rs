@@ -1,0 +1,11 @@
+//! Arbitrary bytes as an OBJ file: `zpipe_io::obj::parse` must never panic (errors are fine).
+#![no_main]
+
+use libfuzzer_sys::fuzz_target;
+
+// Shared with the regression tests; not every item is used here.
+#[allow(dead_code)]
+#[path = "../../crates/zpipe-io/tests/load_case/mod.rs"]
+mod load_case;
+
+fuzz_target!(|data: &[u8]| load_case::check_obj(data));
