@@ -1,7 +1,7 @@
 //! Wavefront OBJ meshes, parsed by `tobj`.
 //!
 //! Polygons are fan-triangulated, relative (negative) indices resolved, points and lines
-//! ignored, texture coordinates read but not used yet. Normals are kept only when *every*
+//! (`p`, `l`) ignored, texture coordinates read but not used yet. Normals are kept only when *every*
 //! face has them, which is what `normals = "auto"` and `"file"` ask.
 //!
 //! `tobj` reports what went wrong but not where, so two things give errors their line:
@@ -48,7 +48,7 @@ fn parse_from<R: BufRead>(open: impl Fn() -> std::io::Result<R>, file: &Path) ->
     let survey = survey_faces(reader()?, total).map_err(fail)?;
     let options =
         tobj::LoadOptions { triangulate: true, ignore_points: true, ignore_lines: true, ..Default::default() };
-    let mut counter = LineCounter::new(reader()?);
+    let mut counter = LineCounter::new(WithoutLines::new(reader()?));
     let (models, _materials) = tobj::load_obj_buf(&mut counter, &options, |_| Err(tobj::LoadError::OpenFileFailed))
         .map_err(|e| Error::Syntax { file: file.into(), line: counter.line(), message: describe(e) })?;
     let mesh_error = |e: MeshError| mesh_error(reader(), file, e);
@@ -292,6 +292,51 @@ fn describe(e: tobj::LoadError) -> String {
     }
 }
 
+/// A reader that turns `l` (polyline) statements into comments, line for line: `tobj` would
+/// fan a polyline of three or more points into triangles, and lines are not drawn.
+struct WithoutLines<R> {
+    inner: R,
+    line: Vec<u8>,
+    at: usize,
+}
+
+impl<R: BufRead> WithoutLines<R> {
+    fn new(inner: R) -> Self {
+        Self { inner, line: Vec::new(), at: 0 }
+    }
+}
+
+impl<R: BufRead> Read for WithoutLines<R> {
+    fn read(&mut self, buf: &mut [u8]) -> std::io::Result<usize> {
+        let available = self.fill_buf()?;
+        let n = available.len().min(buf.len());
+        buf[..n].copy_from_slice(&available[..n]);
+        self.consume(n);
+        Ok(n)
+    }
+}
+
+impl<R: BufRead> BufRead for WithoutLines<R> {
+    fn fill_buf(&mut self) -> std::io::Result<&[u8]> {
+        if self.at == self.line.len() {
+            // The survey has seen every line, so none is longer than MAX_LINE_BYTES.
+            self.line.clear();
+            self.at = 0;
+            self.inner.read_until(b'\n', &mut self.line)?;
+            let text = String::from_utf8_lossy(&self.line);
+            if statement_words(&text).next() == Some("l") {
+                let start = self.line.iter().position(|&b| b == b'l').unwrap_or(0);
+                self.line[start] = b'#';
+            }
+        }
+        Ok(&self.line[self.at..])
+    }
+
+    fn consume(&mut self, amount: usize) {
+        self.at = (self.at + amount).min(self.line.len());
+    }
+}
+
 /// A reader that counts the lines `tobj` has consumed, to say where it stopped.
 pub struct LineCounter<R> {
     inner: R,
@@ -370,6 +415,19 @@ mod tests {
         assert_eq!(mesh.tex_coords()[2], Vec2::new(0.5, 1.0));
         assert_eq!(mesh.tex_coord_triangles(), Some(&[[0, 1, 2]][..]));
         assert!(parse_str(&format!("{with}f 1 2 3\n")).unwrap().tex_coord_triangles().is_none());
+    }
+
+    #[test]
+    fn polylines_are_ignored_even_with_three_points() {
+        let text = "v 0 0 0\nv 1 0 0\nv 0 1 0\nl 1 2 3\n  l 3 2 1\nf 1 2 3\n";
+        assert_eq!(parse_str(text).unwrap().triangles().len(), 1);
+        assert_eq!(
+            error_of("v 0 0 0\nv 1 0 0\nv 0 1 0\nl 1 2 3\n"),
+            "m.obj: no triangles (no face has 3 or more vertices)"
+        );
+        // Lines still count for the line numbers of errors after them.
+        let after = "v 0 0 0\nv 1 0 0\nv 0 1 0\nl 1 2 3\nv 1 0 q\n";
+        assert_eq!(error_of(after), "m.obj:5: bad vertex: expected `v x y z` with 3 numbers");
     }
 
     #[test]
