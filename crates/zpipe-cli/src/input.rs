@@ -5,7 +5,7 @@ use std::sync::Arc;
 
 use glam::DVec3;
 use zpipe::{CullMode, Frequency, Object, Scene, ShaderKind, Transform, Visibility};
-use zpipe_io::{Error, default_scene, load_mesh, load_scene};
+use zpipe_io::{Error, default_scene, load_mesh_within, load_scene_within};
 
 use crate::args::RenderArgs;
 
@@ -14,20 +14,23 @@ use crate::args::RenderArgs;
 /// about three quarters of the image height.
 const FIT_RADIUS: f64 = 3.0;
 
-/// The scene the arguments describe, with the flags' overrides applied.
+/// The scene the arguments describe, with the flags' overrides applied; a mesh file that
+/// alone would exceed `--memory-limit` is refused before it is loaded.
 pub fn scene(args: &RenderArgs) -> Result<Scene, Error> {
     let mut scene = match &args.input {
         None => default_scene(),
-        Some(path) if path.extension().is_some_and(|e| e.eq_ignore_ascii_case("toml")) => load_scene(path)?,
-        Some(mesh) => fitted_mesh_scene(mesh)?,
+        Some(path) if path.extension().is_some_and(|e| e.eq_ignore_ascii_case("toml")) => {
+            load_scene_within(path, args.memory_limit)?
+        }
+        Some(mesh) => fitted_mesh_scene(mesh, args.memory_limit)?,
     };
     apply_overrides(&mut scene, args);
     Ok(scene)
 }
 
 /// The default camera, lights and material, looking at `mesh` centred and scaled to fit.
-fn fitted_mesh_scene(mesh: &Path) -> Result<Scene, Error> {
-    let mesh = load_mesh(&mesh.to_string_lossy(), Path::new(""))?;
+fn fitted_mesh_scene(mesh: &Path, memory_limit: u64) -> Result<Scene, Error> {
+    let mesh = load_mesh_within(&mesh.to_string_lossy(), Path::new(""), memory_limit)?;
     let (min, max) = mesh.bounds();
     let (centre, half_diagonal) = ((min + max).as_dvec3() * 0.5, (max - min).as_dvec3().length() * 0.5);
     let scale = if half_diagonal > 0.0 { FIT_RADIUS / half_diagonal } else { 1.0 };

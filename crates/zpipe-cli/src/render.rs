@@ -2,6 +2,7 @@
 
 use std::time::Instant;
 
+use zpipe::budget::Bytes;
 use zpipe::{MemoryEstimate, Rasterizer, SceneRenderer};
 
 use crate::args::RenderArgs;
@@ -58,25 +59,9 @@ fn check_memory(scene: &zpipe::Scene, limit: u64) -> Result<(), String> {
         "rendering {width}×{height} ({} triangles) needs about {} (image {}, geometry {}), over the memory limit of {}; \
          raise it with --memory-limit",
         scene.triangle_count(),
-        Size(estimate.total()),
-        Size(estimate.image),
-        Size(estimate.geometry),
-        Size(limit),
+        Bytes(estimate.total()),
+        Bytes(estimate.image),
+        Bytes(estimate.geometry),
+        Bytes(limit),
     ))
-}
-
-/// A byte count for people: "5.2 GiB".
-struct Size(u64);
-
-impl std::fmt::Display for Size {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        const UNITS: [&str; 5] = ["B", "KiB", "MiB", "GiB", "TiB"];
-        let mut value = self.0 as f64;
-        let mut unit = 0;
-        while value >= 1024.0 && unit + 1 < UNITS.len() {
-            value /= 1024.0;
-            unit += 1;
-        }
-        if unit == 0 { write!(f, "{} B", self.0) } else { write!(f, "{value:.1} {}", UNITS[unit]) }
-    }
 }

@@ -232,3 +232,28 @@ fn a_render_over_the_memory_limit_is_refused_before_it_starts() {
     let out = sandbox.run(&["render", "--width", "1920", "--height", "1080", "--memory-limit", "1GiB", "-o", "a.png"]);
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
 }
+
+#[test]
+fn a_mesh_over_the_memory_limit_is_refused_before_it_is_loaded() {
+    let sandbox = Sandbox::new();
+    let mut grid = String::new();
+    let n = 100;
+    for j in 0..=n {
+        for i in 0..=n {
+            grid.push_str(&format!("v {i} {j} 0\n"));
+        }
+    }
+    for a in (0..n).flat_map(|j| (0..n).map(move |i| j * (n + 1) + i + 1)) {
+        grid.push_str(&format!("f {a} {} {}\nf {a} {} {}\n", a + 1, a + n + 2, a + n + 2, a + n + 1));
+    }
+    sandbox.write("grid.obj", &grid);
+    assert_eq!(
+        runtime_error(&sandbox, &["grid.obj", "--memory-limit", "1MiB"]),
+        "grid.obj: 20000 triangles need about 8.6 MiB loaded and drawn, over the memory limit of 1.0 MiB"
+    );
+    sandbox.write("grid.toml", "[[object]]\nmesh = \"grid.obj\"\n");
+    let message = runtime_error(&sandbox, &["grid.toml", "--memory-limit", "1MiB"]);
+    assert!(message.starts_with("grid.obj: 20000 triangles need about"), "{message}");
+    let out = sandbox.run(&["render", "grid.obj", "--memory-limit", "64MiB", "-o", "a.png"]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+}

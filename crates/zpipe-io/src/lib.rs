@@ -11,5 +11,5 @@ pub mod obj;
 pub mod scene_file;
 
 pub use error::Error;
-pub use meshes::{default_scene, load_mesh};
-pub use scene_file::load_scene;
+pub use meshes::{default_scene, load_mesh, load_mesh_within};
+pub use scene_file::{load_scene, load_scene_within};

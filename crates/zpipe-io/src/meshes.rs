@@ -23,13 +23,22 @@ pub const BUILTIN_MESHES: [&str; 4] = ["cube", "sphere", "plane", "spot"];
 /// # Errors
 /// [`Error::Mesh`] for an unknown built-in, and whatever [`obj::load`] reports for files.
 pub fn load_mesh(spec: &str, base_dir: &Path) -> Result<zpipe::Mesh, Error> {
+    load_mesh_within(spec, base_dir, u64::MAX)
+}
+
+/// [`load_mesh`], refusing an OBJ file that would need more than `memory_limit` bytes
+/// ([`obj::load_within`]).
+///
+/// # Errors
+/// As [`load_mesh`], and [`Error::Mesh`] for a mesh over the limit.
+pub fn load_mesh_within(spec: &str, base_dir: &Path, memory_limit: u64) -> Result<zpipe::Mesh, Error> {
     match spec.strip_prefix(BUILTIN_PREFIX) {
         Some("spot") => obj::parse(SPOT_OBJ, Path::new(spec)),
         Some(name) => shapes::builtin(name).ok_or_else(|| Error::Mesh {
             file: spec.into(),
             message: format!("no such built-in mesh (built-ins: {})", BUILTIN_MESHES.join(", ")),
         }),
-        None => obj::load(&base_dir.join(spec)),
+        None => obj::load_within(&base_dir.join(spec), memory_limit),
     }
 }
 

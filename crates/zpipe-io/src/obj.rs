@@ -14,6 +14,7 @@ use std::io::{BufRead, BufReader, Read};
 use std::path::Path;
 
 use glam::{Vec2, Vec3};
+use zpipe::budget::{Bytes, MAX_BYTES_PER_TRIANGLE};
 use zpipe::{Mesh, MeshError};
 
 use crate::Error;
@@ -25,7 +26,16 @@ use crate::Error;
 /// [`Error::Io`] if it cannot be read, [`Error::Syntax`] with the line of the first bad
 /// statement, [`Error::Mesh`] for a mesh without triangles or with non-finite coordinates.
 pub fn load(path: &Path) -> Result<Mesh, Error> {
-    parse_from(|| File::open(path).map(|f| BufReader::with_capacity(READ_BUFFER_BYTES, f)), path)
+    load_within(path, u64::MAX)
+}
+
+/// [`load`], refusing — after counting its elements, before holding any of them — a mesh
+/// that would need more than `memory_limit` bytes, loaded and drawn.
+///
+/// # Errors
+/// As [`load`], and [`Error::Mesh`] with the estimate for a mesh over the limit.
+pub fn load_within(path: &Path, memory_limit: u64) -> Result<Mesh, Error> {
+    parse_from(|| File::open(path).map(|f| BufReader::with_capacity(READ_BUFFER_BYTES, f)), path, memory_limit)
 }
 
 /// Parses OBJ text; `file` names it in errors.
@@ -33,18 +43,31 @@ pub fn load(path: &Path) -> Result<Mesh, Error> {
 /// # Errors
 /// As [`load`], without the I/O.
 pub fn parse(bytes: &[u8], file: &Path) -> Result<Mesh, Error> {
-    parse_from(|| Ok(bytes), file)
+    parse_from(|| Ok(bytes), file, u64::MAX)
 }
 
 /// Parses the OBJ text that `open` reads, afresh for each of the passes: element counts,
 /// the face survey, then `tobj` itself (and, for an error, a search for its line).
-fn parse_from<R: BufRead>(open: impl Fn() -> std::io::Result<R>, file: &Path) -> Result<Mesh, Error> {
+fn parse_from<R: BufRead>(
+    open: impl Fn() -> std::io::Result<R>,
+    file: &Path,
+    memory_limit: u64,
+) -> Result<Mesh, Error> {
     let fail = |failure: Failure| match failure {
         Failure::Io(e) => Error::io(file, e),
         Failure::Syntax(line, message) => Error::Syntax { file: file.into(), line, message },
     };
     let reader = || open().map_err(Failure::Io).map_err(fail);
-    let total = count_elements(reader()?).map_err(fail)?;
+    let Counts { elements: total, triangles } = count_elements(reader()?).map_err(fail)?;
+    let needed = memory_needed(total, triangles);
+    if needed > memory_limit {
+        let message = format!(
+            "{triangles} triangles need about {} loaded and drawn, over the memory limit of {}",
+            Bytes(needed),
+            Bytes(memory_limit)
+        );
+        return Err(Error::Mesh { file: file.into(), message });
+    }
     let survey = survey_faces(reader()?, total).map_err(fail)?;
     let options =
         tobj::LoadOptions { triangulate: true, ignore_points: true, ignore_lines: true, ..Default::default() };
@@ -223,19 +246,39 @@ fn check_index(text: &[u8], kind: usize, seen: usize, total: usize) -> Result<()
     Err(format!("{name} index {index} is out of range ({range}; OBJ indices start at 1)"))
 }
 
-/// The number of `v`, `vt` and `vn` statements in the file.
-fn count_elements(reader: impl BufRead) -> Result<[usize; 3], Failure> {
-    let mut counts = [0; 3];
+/// What the first pass counts.
+struct Counts {
+    /// `v`, `vt` and `vn` statements.
+    elements: [usize; 3],
+    /// Triangles the faces fan into.
+    triangles: usize,
+}
+
+/// Counts the `v`, `vt` and `vn` statements and the triangles of the faces.
+fn count_elements(reader: impl BufRead) -> Result<Counts, Failure> {
+    let mut counts = Counts { elements: [0; 3], triangles: 0 };
     for_each_line(reader, |_, line| {
-        match statement_words(&String::from_utf8_lossy(line)).next() {
-            Some("v") => counts[0] += 1,
-            Some("vt") => counts[1] += 1,
-            Some("vn") => counts[2] += 1,
+        let line = String::from_utf8_lossy(line);
+        let mut words = statement_words(&line);
+        match words.next() {
+            Some("v") => counts.elements[0] += 1,
+            Some("vt") => counts.elements[1] += 1,
+            Some("vn") => counts.elements[2] += 1,
+            Some("f") => counts.triangles += words.count().saturating_sub(2),
             _ => {}
         }
         Ok(())
     })?;
     Ok(counts)
+}
+
+/// Bytes a mesh of these elements and triangles takes, loaded (`tobj`'s arrays, then the
+/// mesh's own) and drawn (the pipeline's per-triangle data, at most).
+fn memory_needed([positions, tex_coords, normals]: [usize; 3], triangles: usize) -> u64 {
+    const LOADED: u64 = 2; // tobj's copy and the mesh's
+    let elements = (12 * positions + 8 * tex_coords + 12 * normals) as u64;
+    let indices = triangles as u64 * 3 * 3 * size_of::<u32>() as u64;
+    LOADED * (elements + indices) + triangles as u64 * MAX_BYTES_PER_TRIANGLE
 }
 
 /// The words of a statement, split as `tobj` splits them (at any Unicode whitespace, which

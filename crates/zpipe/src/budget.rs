@@ -28,6 +28,27 @@ const SHADED_VERTEX_BYTES: u64 = (16 + 2 * size_of::<Vec3>() + size_of::<ScreenV
 const TRIANGLE_BYTES: u64 =
     (size_of::<TriangleSetup>() + size_of::<Source>() + size_of::<u32>() + 2 * size_of::<u32>()) as u64;
 
+/// The most the pipeline needs per triangle of a mesh, whatever it is drawn with: three
+/// stored flat-shading vertices and the triangle's set-up, bin and order entries.
+pub const MAX_BYTES_PER_TRIANGLE: u64 = 3 * (size_of::<FlatVertex>() as u64 + SHADED_VERTEX_BYTES) + TRIANGLE_BYTES;
+
+/// A byte count for people: `5.8 GiB`, `512 B`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Bytes(pub u64);
+
+impl std::fmt::Display for Bytes {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        const UNITS: [&str; 5] = ["B", "KiB", "MiB", "GiB", "TiB"];
+        let mut value = self.0 as f64;
+        let mut unit = 0;
+        while value >= 1024.0 && unit + 1 < UNITS.len() {
+            value /= 1024.0;
+            unit += 1;
+        }
+        if unit == 0 { write!(f, "{} B", self.0) } else { write!(f, "{value:.1} {}", UNITS[unit]) }
+    }
+}
+
 /// What rendering a scene needs, in bytes.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct MemoryEstimate {
@@ -47,6 +68,7 @@ impl MemoryEstimate {
         // At worst three vertices per triangle (face normals, flat shading), each stored.
         let vertex = if flat { size_of::<FlatVertex>() } else { size_of::<Vertex>() } as u64;
         let per_triangle = 3 * (vertex + SHADED_VERTEX_BYTES) + TRIANGLE_BYTES;
+        debug_assert!(per_triangle <= MAX_BYTES_PER_TRIANGLE);
         let geometry = scene.objects.iter().map(|o| o.mesh.triangles().len() as u64 * per_triangle).sum();
         Self { image, geometry }
     }

@@ -20,7 +20,7 @@ use zpipe::{
 
 use self::fields::{Context, Field, Range, Section, show_vec};
 use crate::Error;
-use crate::meshes::{BUILTIN_MESHES, BUILTIN_PREFIX, load_mesh};
+use crate::meshes::{BUILTIN_MESHES, BUILTIN_PREFIX, load_mesh_within};
 
 mod fields;
 
@@ -48,8 +48,17 @@ const TOP: &str = "top level";
 /// # Errors
 /// [`Error::Io`] if the file cannot be read, otherwise as [`parse_scene`].
 pub fn load_scene(path: &Path) -> Result<Scene> {
+    load_scene_within(path, u64::MAX)
+}
+
+/// [`load_scene`], refusing a mesh file that would need more than `memory_limit` bytes
+/// ([`crate::obj::load_within`]).
+///
+/// # Errors
+/// As [`load_scene`], and [`Error::Mesh`] for a mesh over the limit.
+pub fn load_scene_within(path: &Path, memory_limit: u64) -> Result<Scene> {
     let text = std::fs::read_to_string(path).map_err(|e| Error::io(path, e))?;
-    parse_scene(&text, path, path.parent().unwrap_or(Path::new(".")))
+    parse(&text, path, path.parent().unwrap_or(Path::new(".")), memory_limit)
 }
 
 /// The same for scene text already in memory; `file` names it in errors, `base_dir` resolves
@@ -57,8 +66,13 @@ pub fn load_scene(path: &Path) -> Result<Scene> {
 ///
 /// # Errors
 /// [`Error::Syntax`] for invalid TOML, [`Error::Scene`] for a value that is missing, unknown,
-/// of the wrong type or out of range, and whatever [`load_mesh`] reports for a mesh.
+/// of the wrong type or out of range, and whatever [`crate::load_mesh`] reports for a mesh.
 pub fn parse_scene(text: &str, file: &Path, base_dir: &Path) -> Result<Scene> {
+    parse(text, file, base_dir, u64::MAX)
+}
+
+/// [`parse_scene`] with a memory limit for its mesh files.
+fn parse(text: &str, file: &Path, base_dir: &Path, memory_limit: u64) -> Result<Scene> {
     let doc = Value::Table(text.parse().map_err(|e| syntax_error(text, file, &e))?);
     let cx = Context { file, base_dir };
     let top = Field { cx: &cx, path: TOP.into(), value: &doc }.table(TOP_KEYS)?;
@@ -70,7 +84,7 @@ pub fn parse_scene(text: &str, file: &Path, base_dir: &Path) -> Result<Scene> {
     if let Some(lights) = lights(&top)? {
         scene.lights = lights;
     }
-    scene.objects = load_meshes(objects(&top)?, base_dir)?;
+    scene.objects = load_meshes(objects(&top)?, base_dir, memory_limit)?;
     Ok(scene)
 }
 
@@ -284,12 +298,14 @@ fn normalize(path: &Path) -> PathBuf {
 }
 
 /// Loads each mesh once and gives the objects that name it the same `Arc`.
-fn load_meshes(specs: Vec<ObjectSpec>, base_dir: &Path) -> Result<Vec<Object>> {
+fn load_meshes(specs: Vec<ObjectSpec>, base_dir: &Path, memory_limit: u64) -> Result<Vec<Object>> {
     let mut loaded: HashMap<MeshKey, Arc<Mesh>> = HashMap::new();
     let object = |spec: ObjectSpec| {
         let mesh = match loaded.entry(spec.mesh.key) {
             Entry::Occupied(entry) => Arc::clone(entry.get()),
-            Entry::Vacant(entry) => Arc::clone(entry.insert(Arc::new(load_mesh(&spec.mesh.spec, base_dir)?))),
+            Entry::Vacant(entry) => {
+                Arc::clone(entry.insert(Arc::new(load_mesh_within(&spec.mesh.spec, base_dir, memory_limit)?)))
+            }
         };
         Ok(Object { mesh, transform: spec.transform, normals: spec.normals, material: spec.material })
     };

@@ -5,6 +5,7 @@ use std::fs;
 use glam::Vec3;
 
 use super::*;
+use crate::load_mesh;
 
 const CUBE: &str = "[[object]]\nmesh = \"builtin:cube\"\n";
 const TRIANGLE_OBJ: &str = "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n";
