@@ -1,13 +1,13 @@
 //! Wavefront OBJ meshes, parsed by `tobj`.
 //!
 //! Polygons are fan-triangulated, relative (negative) indices resolved, points and lines
-//! (`p`, `l`) ignored, texture coordinates read but not used yet. Normals are kept only when *every*
-//! face has them, which is what `normals = "auto"` and `"file"` ask.
+//! (`p`, `l`) ignored, texture coordinates read but not used yet. Normals are kept only when
+//! *every* face has them, which is what `normals = "auto"` and `"file"` ask.
 //!
-//! `tobj` reports what went wrong but not where, so two things give errors their line:
-//! the reader is wrapped in a [`LineCounter`] (tobj stops at the first bad line, so the
-//! count is that line), and a face survey checks every face's arity and indices before
-//! `tobj` runs.
+//! `tobj` reports what went wrong but not where, so two things give errors their line: the
+//! reader given to `tobj` counts the lines it hands out (tobj stops at the first bad line,
+//! so the count is that line), and a face survey checks every face's arity and indices
+//! before `tobj` runs.
 
 use std::fs::File;
 use std::io::{BufRead, BufReader, Read};
@@ -71,9 +71,9 @@ fn parse_from<R: BufRead>(
     let survey = survey_faces(reader()?, total).map_err(fail)?;
     let options =
         tobj::LoadOptions { triangulate: true, ignore_points: true, ignore_lines: true, ..Default::default() };
-    let mut counter = LineCounter::new(WithoutLines::new(reader()?));
-    let (models, _materials) = tobj::load_obj_buf(&mut counter, &options, |_| Err(tobj::LoadError::OpenFileFailed))
-        .map_err(|e| Error::Syntax { file: file.into(), line: counter.line(), message: describe(e) })?;
+    let mut input = TobjInput::new(reader()?);
+    let (models, _materials) = tobj::load_obj_buf(&mut input, &options, |_| Err(tobj::LoadError::OpenFileFailed))
+        .map_err(|e| Error::Syntax { file: file.into(), line: input.line(), message: describe(e) })?;
     let mesh_error = |e: MeshError| mesh_error(reader(), file, e);
 
     let mut mesh = Merged::default();
@@ -335,21 +335,29 @@ fn describe(e: tobj::LoadError) -> String {
     }
 }
 
-/// A reader that turns `l` (polyline) statements into comments, line for line: `tobj` would
-/// fan a polyline of three or more points into triangles, and lines are not drawn.
-struct WithoutLines<R> {
+/// What `tobj` reads: the file a line at a time, with `l` (polyline) statements turned into
+/// comments — `tobj` would fan a polyline of three or more points into triangles, and lines
+/// are not drawn — and the lines counted, to say where `tobj` stopped.
+struct TobjInput<R> {
     inner: R,
     line: Vec<u8>,
     at: usize,
+    lines: usize,
 }
 
-impl<R: BufRead> WithoutLines<R> {
+impl<R: BufRead> TobjInput<R> {
     fn new(inner: R) -> Self {
-        Self { inner, line: Vec::new(), at: 0 }
+        Self { inner, line: Vec::new(), at: 0, lines: 0 }
+    }
+
+    /// The 1-based number of the last line read (the one a parse error is on: `tobj` reads a
+    /// line to its end before it parses it, and no further).
+    fn line(&self) -> usize {
+        self.lines
     }
 }
 
-impl<R: BufRead> Read for WithoutLines<R> {
+impl<R: BufRead> Read for TobjInput<R> {
     fn read(&mut self, buf: &mut [u8]) -> std::io::Result<usize> {
         let available = self.fill_buf()?;
         let n = available.len().min(buf.len());
@@ -359,15 +367,16 @@ impl<R: BufRead> Read for WithoutLines<R> {
     }
 }
 
-impl<R: BufRead> BufRead for WithoutLines<R> {
+impl<R: BufRead> BufRead for TobjInput<R> {
     fn fill_buf(&mut self) -> std::io::Result<&[u8]> {
         if self.at == self.line.len() {
             // The survey has seen every line, so none is longer than MAX_LINE_BYTES.
             self.line.clear();
             self.at = 0;
-            self.inner.read_until(b'\n', &mut self.line)?;
-            let text = String::from_utf8_lossy(&self.line);
-            if statement_words(&text).next() == Some("l") {
+            if self.inner.read_until(b'\n', &mut self.line)? > 0 {
+                self.lines += 1;
+            }
+            if statement_words(&String::from_utf8_lossy(&self.line)).next() == Some("l") {
                 let start = self.line.iter().position(|&b| b == b'l').unwrap_or(0);
                 self.line[start] = b'#';
             }
@@ -377,50 +386,6 @@ impl<R: BufRead> BufRead for WithoutLines<R> {
 
     fn consume(&mut self, amount: usize) {
         self.at = (self.at + amount).min(self.line.len());
-    }
-}
-
-/// A reader that counts the lines `tobj` has consumed, to say where it stopped.
-pub struct LineCounter<R> {
-    inner: R,
-    newlines: usize,
-    last: u8,
-}
-
-impl<R: BufRead> LineCounter<R> {
-    fn new(inner: R) -> Self {
-        Self { inner, newlines: 0, last: b'\n' }
-    }
-
-    /// The 1-based number of the last line read (the one a parse error is on).
-    fn line(&self) -> usize {
-        self.newlines + usize::from(self.last != b'\n')
-    }
-}
-
-impl<R: BufRead> Read for LineCounter<R> {
-    fn read(&mut self, buf: &mut [u8]) -> std::io::Result<usize> {
-        let available = self.fill_buf()?;
-        let n = available.len().min(buf.len());
-        buf[..n].copy_from_slice(&available[..n]);
-        self.consume(n);
-        Ok(n)
-    }
-}
-
-impl<R: BufRead> BufRead for LineCounter<R> {
-    fn fill_buf(&mut self) -> std::io::Result<&[u8]> {
-        self.inner.fill_buf()
-    }
-
-    fn consume(&mut self, amount: usize) {
-        // The bytes being consumed are still in the buffer: no read happens here.
-        if let Ok(buffered) = self.inner.fill_buf() {
-            let taken = &buffered[..amount.min(buffered.len())];
-            self.newlines += taken.iter().filter(|&&b| b == b'\n').count();
-            self.last = taken.last().copied().unwrap_or(self.last);
-        }
-        self.inner.consume(amount);
     }
 }
 
@@ -507,7 +472,7 @@ mod tests {
     }
 
     #[test]
-    fn the_line_counter_counts_a_last_line_without_newline() {
+    fn a_last_line_without_newline_is_counted() {
         assert_eq!(error_of("v 0 0 0\nv 1 0 0\nv 1 x"), "m.obj:3: bad vertex: expected `v x y z` with 3 numbers");
     }
 }
