@@ -4,7 +4,7 @@ use std::path::PathBuf;
 
 use clap::{Args, Parser, Subcommand};
 use zpipe::fixed::MAX_IMAGE_SIZE;
-use zpipe::{CullMode, Frequency, ShaderKind, Visibility};
+use zpipe::{Antialias, CullMode, Frequency, ShaderKind, Visibility};
 
 /// A fast, correct software graphics pipeline: z-buffer, Blinn-Phong, flat / Gouraud / Phong.
 ///
@@ -44,6 +44,15 @@ pub struct RenderArgs {
     /// Image height in pixels (overrides the scene).
     #[arg(long, value_parser = clap::value_parser!(u32).range(1..=i64::from(MAX_IMAGE_SIZE)))]
     pub height: Option<u32>,
+
+    /// Coverage samples per pixel: 1, 2, 4, 8 or 16 (overrides the scene).
+    #[arg(long, value_parser = ["1", "2", "4", "8", "16"])]
+    pub samples: Option<String>,
+
+    /// How pixels with several samples are shaded: "msaa" (once per pixel and triangle) or
+    /// "ssaa" (every sample) (overrides the scene).
+    #[arg(long, value_parser = names(Antialias::NAMES))]
+    pub antialias: Option<String>,
 
     /// Surface shader (overrides the scene).
     #[arg(long, value_parser = names(ShaderKind::NAMES))]

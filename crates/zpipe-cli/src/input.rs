@@ -4,7 +4,7 @@ use std::path::Path;
 use std::sync::Arc;
 
 use glam::DVec3;
-use zpipe::{CullMode, Frequency, Object, Scene, ShaderKind, Transform, Visibility};
+use zpipe::{Antialias, CullMode, Frequency, Object, Scene, ShaderKind, Transform, Visibility};
 use zpipe_io::{Error, default_scene, load_mesh_within, load_scene_within};
 
 use crate::args::RenderArgs;
@@ -48,11 +48,15 @@ fn apply_overrides(scene: &mut Scene, args: &RenderArgs) {
     if let Some(h) = args.height {
         scene.image.height = h;
     }
+    if let Some(samples) = args.samples.as_deref().and_then(|s| s.parse().ok()) {
+        scene.image.samples = samples;
+    }
     let render = &mut scene.render;
     render.shader = pick(&args.shader, ShaderKind::from_name, render.shader);
     render.frequency = pick(&args.frequency, Frequency::from_name, render.frequency);
     render.visibility = pick(&args.visibility, Visibility::from_name, render.visibility);
     render.cull = pick(&args.cull, CullMode::from_name, render.cull);
+    render.antialias = pick(&args.antialias, Antialias::from_name, render.antialias);
 }
 
 /// The value a flag names, or `current` without the flag (clap has checked the name).

@@ -55,7 +55,7 @@ fn vertices(c: &mut Criterion) {
     let mut group = c.benchmark_group("vertex");
     group.throughput(Throughput::Elements(vertices.len() as u64));
     group.bench_function("process 251k", |b| {
-        b.iter(|| vertex::process(&shader, black_box(&vertices), (&volume, VIEWPORT), &mut out));
+        b.iter(|| vertex::process(&shader, black_box(&vertices), (&volume, VIEWPORT.into()), &mut out));
     });
     group.finish();
 }
@@ -64,7 +64,7 @@ fn setup_and_bin(c: &mut Criterion) {
     let (vertices, triangles) = grid(500);
     let volume = ClipVolume::new(WIDTH, HEIGHT);
     let mut shaded = ShadedVertices::default();
-    vertex::process(&shader(), &vertices, (&volume, VIEWPORT), &mut shaded);
+    vertex::process(&shader(), &vertices, (&volume, VIEWPORT.into()), &mut shaded);
     let framebuffer = Framebuffer::new(WIDTH, HEIGHT).expect("a valid size");
     let grid = TileGrid::of(&framebuffer);
     let (mut set_up, mut bins) = (SetUp::<()>::default(), Bins::default());
@@ -75,7 +75,7 @@ fn setup_and_bin(c: &mut Criterion) {
             set_up.clear();
             for (t, &[i, j, k]) in triangles.iter().enumerate() {
                 let s = [shaded.screen[i as usize], shaded.screen[j as usize], shaded.screen[k as usize]];
-                setup_mesh_triangle(s, VIEWPORT, CullMode::None, (0, t as u32), &mut set_up);
+                setup_mesh_triangle(s, VIEWPORT.into(), CullMode::None, (0, t as u32), &mut set_up);
             }
         });
     });
@@ -95,8 +95,8 @@ fn raster_triangles(cell: u32, side: u32) -> Vec<TriangleSetup> {
     for y in (0..side).step_by(cell as usize) {
         for x in (0..side).step_by(cell as usize) {
             let (a, b, c, d) = (screen(x, y), screen(x + cell, y), screen(x + cell, y + cell), screen(x, y + cell));
-            setup_mesh_triangle([a, c, b], viewport, CullMode::None, (0, 0), &mut out);
-            setup_mesh_triangle([a, d, c], viewport, CullMode::None, (0, 0), &mut out);
+            setup_mesh_triangle([a, c, b], viewport.into(), CullMode::None, (0, 0), &mut out);
+            setup_mesh_triangle([a, d, c], viewport.into(), CullMode::None, (0, 0), &mut out);
         }
     }
     out.triangles

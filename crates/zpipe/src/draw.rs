@@ -23,6 +23,7 @@ use crate::bin::{Bins, TileGrid};
 use crate::clip::{Classification, ClipVolume, classify, clip_triangle};
 use crate::framebuffer::{Framebuffer, PixelMut, Tile};
 pub use crate::pass::{Draw, Order, Pass, PassStats, SharedPositions, TriangleRef, VertexBuffer};
+use crate::samples::Viewport;
 use crate::setup::{Interpolants, SetUp, Source, TriangleSetup, positive_order, setup_mesh_triangle, setup_polygon};
 use crate::shader::{ClipVertex, Shader, Varyings};
 use crate::state::{Clear, CullMode, DepthMode};
@@ -104,7 +105,8 @@ impl<V: Varyings> Pipeline<V> {
         pass.validate()?;
         let mut stats = PassStats::default();
         let start = Instant::now();
-        let screen = (&ClipVolume::new(target.width(), target.height()), target.rect());
+        let viewport = Viewport::new(target.rect(), target.sample_pattern());
+        let screen = (&ClipVolume::new(target.width(), target.height()), viewport);
         self.process_vertices(pass, screen);
         let vertices_done = Instant::now();
         self.plan_chunks(pass);
@@ -220,6 +222,8 @@ impl<V: Varyings> Pipeline<V> {
         // needs its interpolants first; the others only record visibility.
         let forward = |set_up: &SetUp<V>, t: usize| S::DISCARDS.then(|| interpolants(set_up, t));
         let background = pass.clear.map(|c| c.color);
+        let sampling = (target.sample_pattern(), pass.state.antialias);
+        let pattern = sampling.0;
         match self.rasterizer {
             Rasterizer::Tiled => target
                 .tiles_mut()
@@ -242,37 +246,46 @@ impl<V: Varyings> Pipeline<V> {
                             if let Some(&ahead) = bin.get(k + PREFETCH_AHEAD) {
                                 prefetch_index(&chunk.set_up.triangles, ahead as usize);
                             }
-                            let (t, rect) = (t as usize, tile.rect);
+                            let t = t as usize;
                             let (tri, id) = (&chunk.set_up.triangles[t], triangle_id(c, t));
                             let Some(attrs) = forward(&chunk.set_up, t) else {
-                                raster::resolve_visibility(tri, id, depth, &mut tile);
+                                raster::resolve_sample_visibility(tri, id, depth, pattern, &mut tile);
                                 continue;
                             };
                             let forward = Some((shader(attrs.draw), &attrs));
-                            raster::rasterize(tri, rect, |x, y, e| {
-                                shaded += fragment_op(forward, tri, id, e, (x, y), depth, tile.pixel_mut(x, y));
+                            raster::rasterize_samples(tri, pattern, &mut tile, |plane, x, y, e| {
+                                shaded += fragment_op(forward, tri, id, e, (x, y), depth, plane.pixel_mut(x, y));
                             });
                         }
                     }
-                    if S::DISCARDS { shaded } else { fragment::shade_tile(&mut tile, triangle, shader, background) }
+                    if S::DISCARDS {
+                        return shaded;
+                    }
+                    fragment::shade_tile(&mut tile, triangle, shader, background, sampling)
                 })
                 .sum(),
             Rasterizer::Reference => {
                 target.tiles_mut().for_each(|mut tile| prepare_tile::<S>(&mut tile, pass.clear));
-                let mut shaded = 0;
+                let (mut shaded, image) = (0, target.rect());
                 for (c, chunk) in chunks.iter().enumerate() {
                     for (t, tri) in chunk.set_up.triangles.iter().enumerate() {
                         let (id, attrs) = (triangle_id(c, t), forward(&chunk.set_up, t));
                         let forward = attrs.as_ref().map(|a| (shader(a.draw), a));
-                        raster_ref::rasterize(tri, |x, y, e| {
-                            shaded += fragment_op(forward, tri, id, e, (x, y), depth, target.pixel_mut(x, y));
-                        });
+                        for (s, offset) in pattern.offsets().enumerate() {
+                            raster_ref::rasterize_sample(tri, offset, image, |x, y, e| {
+                                let sample = target.sample_mut(x, y, s);
+                                shaded += fragment_op(forward, tri, id, e, (x, y), depth, sample);
+                            });
+                        }
                     }
                 }
                 if S::DISCARDS {
                     return shaded;
                 }
-                target.tiles_mut().map(|mut tile| fragment::shade_tile(&mut tile, triangle, shader, background)).sum()
+                target
+                    .tiles_mut()
+                    .map(|mut tile| fragment::shade_tile(&mut tile, triangle, shader, background, sampling))
+                    .sum()
             }
         }
     }

@@ -20,7 +20,7 @@ pub enum Error {
     #[error("tile size {0} is not a power of two in 8..=1024")]
     TileSize(u32),
     /// A sample count the pipeline does not implement.
-    #[error("{0} samples per pixel are not supported (only 1)")]
+    #[error("{0} samples per pixel are not supported (1, 2, 4, 8 or 16)")]
     Samples(u32),
     /// A vertex buffer whose triangles refer past its vertices.
     #[error("triangle {triangle} uses vertex {index}, but there are only {len}")]

@@ -61,18 +61,20 @@ pub const fn pixel_centre(p: i64) -> i64 {
     p * SUBPIXEL_ONE + HALF_PIXEL
 }
 
-/// The first pixel whose centre is at or after sub-pixel coordinate `v`.
+/// The first pixel whose point `at` sub-pixels from its top-left corner (its centre, for
+/// `at = HALF_PIXEL`) is at or after sub-pixel coordinate `v`.
 #[inline]
 #[must_use]
-pub const fn first_pixel_at_or_after(v: i64) -> i64 {
-    (v - HALF_PIXEL + SUBPIXEL_ONE - 1).div_euclid(SUBPIXEL_ONE)
+pub const fn first_pixel_at_or_after(v: i64, at: i64) -> i64 {
+    (v - at + SUBPIXEL_ONE - 1).div_euclid(SUBPIXEL_ONE)
 }
 
-/// The last pixel whose centre is at or before sub-pixel coordinate `v`.
+/// The last pixel whose point `at` sub-pixels from its top-left corner is at or before
+/// sub-pixel coordinate `v`.
 #[inline]
 #[must_use]
-pub const fn last_pixel_at_or_before(v: i64) -> i64 {
-    (v - HALF_PIXEL).div_euclid(SUBPIXEL_ONE)
+pub const fn last_pixel_at_or_before(v: i64, at: i64) -> i64 {
+    (v - at).div_euclid(SUBPIXEL_ONE)
 }
 
 #[cfg(test)]
@@ -96,10 +98,10 @@ mod tests {
     #[test]
     fn pixel_ranges_cover_exactly_the_centres_inside() {
         for lo in -1000..1000 {
-            let first = first_pixel_at_or_after(lo);
+            let first = first_pixel_at_or_after(lo, HALF_PIXEL);
             assert!(pixel_centre(first) >= lo);
             assert!(pixel_centre(first - 1) < lo);
-            let last = last_pixel_at_or_before(lo);
+            let last = last_pixel_at_or_before(lo, HALF_PIXEL);
             assert!(pixel_centre(last) <= lo);
             assert!(pixel_centre(last + 1) > lo);
         }

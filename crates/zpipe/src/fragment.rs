@@ -11,15 +11,20 @@
 //! test — the fragment that passes last is the one the pixel shows — for fewer shader calls.
 //! Shaders that may discard are shaded as their fragments arrive ([`shade_forward`]), since a
 //! discarded fragment must not write depth.
+//!
+//! Multisampling (MSAA): visibility is per sample; a pixel is shaded once for each triangle
+//! its samples show, at the pixel centre, and the colour goes to those samples. Supersampling
+//! (SSAA, the simple reference) shades every sample at its own position instead.
 
 use glam::Vec3;
 
 use crate::fixed::pixel_centre;
 use crate::framebuffer::{NO_TRIANGLE, PixelMut, Tile};
+use crate::samples::{MAX_SAMPLES, SamplePattern};
 use crate::setup::{Edge, Interpolants, TriangleSetup};
 use crate::shader::{Fragment, Shader, Varyings};
 use crate::shading::real::LANES;
-use crate::state::DepthMode;
+use crate::state::{Antialias, DepthMode};
 
 /// A set-up triangle with the data to shade it.
 pub type Shadeable<'a, V> = (&'a TriangleSetup, &'a Interpolants<V>);
@@ -52,7 +57,8 @@ pub fn resolve_visibility(tri: &TriangleSetup, e: [i64; 3], id: u32, depth_mode:
 }
 
 /// Forward shading: the fragment of `tri` at `(x, y)` is depth-tested (early: shaders cannot
-/// write depth) and shaded now; returns whether the shader ran.
+/// write depth) with the depth at the sample's edge values `e`, and shaded now, at the pixel
+/// centre; returns whether the shader ran.
 #[inline]
 pub fn shade_forward<S: Shader>(
     shader: &S,
@@ -62,11 +68,14 @@ pub fn shade_forward<S: Shader>(
     depth_mode: DepthMode,
     pixel: PixelMut<'_>,
 ) -> bool {
-    let depth = triangle.0.depth_at(triangle.0.barycentrics(e));
+    let tri = triangle.0;
+    let depth = tri.depth_at(tri.barycentrics(e));
     if !passes(depth_mode, depth, *pixel.depth) {
         return false;
     }
-    if let Some(color) = shader.fragment(&fragment_at(triangle, e, xy)) {
+    let (cx, cy) = (pixel_centre(i64::from(xy.0)), pixel_centre(i64::from(xy.1)));
+    let centre = tri.edges().map(|edge| edge.at(cx, cy));
+    if let Some(color) = shader.fragment(&fragment_at(triangle, centre, xy)) {
         *pixel.color = color;
         if depth_mode.write {
             *pixel.depth = depth;
@@ -90,16 +99,39 @@ impl<'t, V: Varyings> Visible<'t, V> {
     }
 }
 
-/// Fragments waiting to be shaded together: same draw, up to [`LANES`] of them.
+/// Fragments waiting to be shaded together: same draw, up to [`LANES`] of them, each with the
+/// pixel it is for and the samples of that pixel it colours.
 struct Batch<V> {
     draw: u32,
     fragments: [Fragment<V>; LANES],
-    offsets: [usize; LANES],
+    targets: [(usize, u32); LANES],
     len: usize,
 }
 
-/// Deferred shading of one tile: every pixel that shows a triangle gets the colour of that
-/// triangle's fragment there; every other pixel gets `background`, or keeps its colour when
+/// Where the colours of a tile's fragments go.
+struct Colors<'a> {
+    color: &'a mut [Vec3],
+    plane: usize,
+}
+
+impl Colors<'_> {
+    /// Writes `c` to the samples in `mask` of the pixel at `offset`.
+    #[inline]
+    fn write(&mut self, (offset, mask): (usize, u32), c: Vec3) {
+        if mask == 1 {
+            self.color[offset] = c;
+            return;
+        }
+        let mut mask = mask;
+        while mask != 0 {
+            self.color[mask.trailing_zeros() as usize * self.plane + offset] = c;
+            mask &= mask - 1;
+        }
+    }
+}
+
+/// Deferred shading of one tile: every sample that shows a triangle gets the colour of that
+/// triangle's fragment there; every other sample gets `background`, or keeps its colour when
 /// there is none. `triangle` finds a triangle and its interpolants by visibility id and
 /// `shader` a draw's shader. Returns the number of fragments shaded.
 pub fn shade_tile<'t, S: Shader + 't>(
@@ -107,46 +139,109 @@ pub fn shade_tile<'t, S: Shader + 't>(
     triangle: impl Fn(u32) -> (&'t TriangleSetup, Interpolants<S::Varyings>),
     shader: impl Fn(u32) -> &'t S,
     background: Option<Vec3>,
+    (pattern, antialias): (SamplePattern, Antialias),
 ) -> u64 {
-    let mut batch: Option<Batch<S::Varyings>> = None;
-    let mut shaded = 0;
-    let mut colors = [Vec3::ZERO; LANES];
-    // Neighbouring pixels mostly show the same triangle: look it up once per run.
-    let mut current: Option<Visible<'t, S::Varyings>> = None;
-    let mut flush = |batch: &mut Batch<S::Varyings>, color: &mut [Vec3]| {
-        shader(batch.draw).fragments(&batch.fragments[..batch.len], &mut colors[..batch.len]);
-        batch.offsets[..batch.len].iter().zip(&colors).for_each(|(&i, &c)| color[i] = c);
-        shaded += batch.len as u64;
-        batch.len = 0;
-    };
-    for y in tile.rect.y0..tile.rect.y1 {
-        for x in tile.rect.x0..tile.rect.x1 {
-            let offset = tile.offset(x, y);
-            let id = tile.visibility[offset];
-            if id == NO_TRIANGLE {
-                if let Some(background) = background {
-                    tile.color[offset] = background;
-                }
-                continue;
-            }
-            let v = match current {
-                Some(v) if v.id == id => v,
-                _ => *current.insert(Visible::new(id, triangle(id))),
-            };
-            let e = v.edges.map(|edge| edge.at(pixel_centre(i64::from(x)), pixel_centre(i64::from(y))));
-            let fragment = fragment_at((v.tri, &v.attrs), e, (x, y));
-            let draw = v.attrs.draw;
-            let b = batch.get_or_insert(Batch { draw, fragments: [fragment; LANES], offsets: [0; LANES], len: 0 });
-            if b.draw != draw || b.len == LANES {
-                flush(b, tile.color);
-                b.draw = draw;
-            }
-            (b.fragments[b.len], b.offsets[b.len]) = (fragment, offset);
-            b.len += 1;
+    let mut shading = Shading { triangle, shader, batch: None, current: None, shaded: 0 };
+    if tile.samples > 1 && antialias == Antialias::Msaa {
+        shading.pixels(tile, background);
+    } else {
+        for (s, offset) in pattern.offsets().enumerate() {
+            shading.samples(&mut tile.plane(s), offset.map(i64::from), background);
         }
     }
-    if let Some(b) = batch.as_mut().filter(|b| b.len > 0) {
-        flush(b, tile.color);
+    shading.shaded
+}
+
+/// The state of deferred shading across a tile.
+struct Shading<'t, V, T, D> {
+    triangle: T,
+    shader: D,
+    batch: Option<Batch<V>>,
+    /// Neighbouring pixels mostly show the same triangle: it is looked up once per run.
+    current: Option<Visible<'t, V>>,
+    shaded: u64,
+}
+
+impl<'t, S: Shader + 't, T, D> Shading<'t, S::Varyings, T, D>
+where
+    T: Fn(u32) -> (&'t TriangleSetup, Interpolants<S::Varyings>),
+    D: Fn(u32) -> &'t S,
+{
+    /// One sample plane, each sample shaded at its own position `offset` from the centre.
+    fn samples(&mut self, plane: &mut Tile<'_>, offset: [i64; 2], background: Option<Vec3>) {
+        let (rect, size) = (plane.rect, plane.size as usize);
+        let mut colors = Colors { color: plane.color, plane: 0 };
+        for y in rect.y0..rect.y1 {
+            for x in rect.x0..rect.x1 {
+                let i = (y - rect.y0) as usize * size + (x - rect.x0) as usize;
+                match plane.visibility[i] {
+                    NO_TRIANGLE => background.into_iter().for_each(|b| colors.color[i] = b),
+                    id => {
+                        let at = [pixel_centre(i64::from(x)) + offset[0], pixel_centre(i64::from(y)) + offset[1]];
+                        self.push(id, at, (x, y), (i, 1), &mut colors);
+                    }
+                }
+            }
+        }
+        self.flush(&mut colors);
     }
-    shaded
+
+    /// Every pixel of a multisampled tile, shaded once at its centre for each triangle its
+    /// samples show.
+    fn pixels(&mut self, tile: &mut Tile<'_>, background: Option<Vec3>) {
+        let (samples, plane, rect, size) = (tile.samples, tile.plane_len(), tile.rect, tile.size as usize);
+        let mut colors = Colors { color: tile.color, plane };
+        let mut ids = [NO_TRIANGLE; MAX_SAMPLES];
+        for y in rect.y0..rect.y1 {
+            for x in rect.x0..rect.x1 {
+                let offset = (y - rect.y0) as usize * size + (x - rect.x0) as usize;
+                (0..samples).for_each(|s| ids[s] = tile.visibility[s * plane + offset]);
+                let mut todo = (1u32 << samples) - 1;
+                while todo != 0 {
+                    let id = ids[todo.trailing_zeros() as usize];
+                    let mask = (0..samples).filter(|&s| ids[s] == id).fold(0, |m, s| m | 1 << s);
+                    todo &= !mask;
+                    if id != NO_TRIANGLE {
+                        let centre = [pixel_centre(i64::from(x)), pixel_centre(i64::from(y))];
+                        self.push(id, centre, (x, y), (offset, mask), &mut colors);
+                    } else if let Some(background) = background {
+                        colors.write((offset, mask), background);
+                    }
+                }
+            }
+        }
+        self.flush(&mut colors);
+    }
+
+    /// Queues the fragment of triangle `id` at sub-pixel point `at` of pixel `xy` for the
+    /// samples `target`, shading the batch first when it is full or for another draw.
+    #[inline]
+    fn push(&mut self, id: u32, at: [i64; 2], xy: (u32, u32), target: (usize, u32), colors: &mut Colors<'_>) {
+        let v = match self.current {
+            Some(v) if v.id == id => v,
+            _ => *self.current.insert(Visible::new(id, (self.triangle)(id))),
+        };
+        let e = v.edges.map(|edge| edge.at(at[0], at[1]));
+        let fragment = fragment_at((v.tri, &v.attrs), e, xy);
+        let draw = v.attrs.draw;
+        let full = self.batch.as_ref().is_some_and(|b| b.draw != draw || b.len == LANES);
+        if full {
+            self.flush(colors);
+        }
+        let b =
+            self.batch.get_or_insert(Batch { draw, fragments: [fragment; LANES], targets: [(0, 0); LANES], len: 0 });
+        b.draw = draw;
+        (b.fragments[b.len], b.targets[b.len]) = (fragment, target);
+        b.len += 1;
+    }
+
+    /// Shades the queued fragments and writes their colours.
+    fn flush(&mut self, colors: &mut Colors<'_>) {
+        let Some(b) = self.batch.as_mut().filter(|b| b.len > 0) else { return };
+        let mut shaded = [Vec3::ZERO; LANES];
+        (self.shader)(b.draw).fragments(&b.fragments[..b.len], &mut shaded[..b.len]);
+        b.targets[..b.len].iter().zip(&shaded).for_each(|(&t, &c)| colors.write(t, c));
+        self.shaded += b.len as u64;
+        b.len = 0;
+    }
 }

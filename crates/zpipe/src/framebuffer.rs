@@ -7,6 +7,11 @@
 //! and every reader of the framebuffer sees the clear values there. A frame therefore never
 //! writes the pixels of empty tiles.
 //!
+//! With several samples per pixel (multisampling), every pixel has a colour, depth and
+//! visibility per sample; a tile stores them as one plane of `tile_size²` values per sample,
+//! so each sample plane looks like a single-sampled tile to the rasterizer ([`Tile::plane`]).
+//! A pixel's colour is the mean of its samples' ([`crate::resolve`]).
+//!
 //! Each tile of `tile_size × tile_size` pixels is one contiguous block of every buffer, so
 //! the raster stage hands every worker thread a disjoint `&mut` tile ([`Framebuffer::tiles_mut`])
 //! that stays in its cache, and no two threads ever share a pixel. Tiles on the right and
@@ -18,6 +23,8 @@ use rayon::prelude::*;
 
 use crate::Error;
 use crate::fixed::MAX_IMAGE_SIZE;
+use crate::resolve::mean;
+use crate::samples::SamplePattern;
 use crate::state::Clear;
 
 /// The default tile side in pixels (llvmpipe uses 64 too).
@@ -60,6 +67,7 @@ pub struct Framebuffer {
     height: u32,
     tile_size: u32,
     tiles_x: u32,
+    pattern: SamplePattern,
     color: Vec<Vec3>,
     depth: Vec<f32>,
     visibility: Vec<u32>,
@@ -72,7 +80,7 @@ pub struct Framebuffer {
 pub enum TileColors<'a> {
     /// Every pixel has this colour (a pending clear).
     Uniform(Vec3),
-    /// `size²` colours, row-major inside the tile.
+    /// `size²` colours per sample, row-major inside the tile, plane after plane.
     Stored(&'a [Vec3]),
 }
 
@@ -96,11 +104,13 @@ pub struct Tile<'a> {
     pub rect: PixelRect,
     /// Side of the square tile storage.
     pub size: u32,
-    /// Colour, `size × size`, row-major inside the tile.
+    /// Samples per pixel: the number of planes.
+    pub samples: usize,
+    /// Colour, `size × size` per sample, row-major inside the tile, plane after plane.
     pub color: &'a mut [Vec3],
-    /// Depth, `size × size`, row-major inside the tile.
+    /// Depth, laid out as the colour.
     pub depth: &'a mut [f32],
-    /// Visibility, `size × size`, row-major inside the tile.
+    /// Visibility, laid out as the colour.
     pub visibility: &'a mut [u32],
     /// A clear that the pixels do not show yet.
     pending: &'a mut Option<Clear>,
@@ -115,11 +125,35 @@ impl Tile<'_> {
         ((y - self.rect.y0) * self.size + (x - self.rect.x0)) as usize
     }
 
-    /// Pixel `(x, y)`, which must lie in [`Tile::rect`].
+    /// Values per sample plane: the distance between a pixel's samples in storage.
+    #[inline]
+    #[must_use]
+    pub fn plane_len(&self) -> usize {
+        (self.size * self.size) as usize
+    }
+
+    /// Pixel `(x, y)`, which must lie in [`Tile::rect`]: its first sample.
     #[inline]
     pub fn pixel_mut(&mut self, x: u32, y: u32) -> PixelMut<'_> {
         let i = self.offset(x, y);
         PixelMut { color: &mut self.color[i], depth: &mut self.depth[i], visibility: &mut self.visibility[i] }
+    }
+
+    /// Sample plane `s` of the tile, as a single-sampled tile.
+    #[inline]
+    pub fn plane(&mut self, s: usize) -> Tile<'_> {
+        debug_assert!(s < self.samples);
+        let plane = s * self.plane_len()..(s + 1) * self.plane_len();
+        Tile {
+            index: self.index,
+            rect: self.rect,
+            size: self.size,
+            samples: 1,
+            color: &mut self.color[plane.clone()],
+            depth: &mut self.depth[plane.clone()],
+            visibility: &mut self.visibility[plane],
+            pending: self.pending,
+        }
     }
 
     /// Writes the clear values into every pixel of the tile, and forgets its visibility.
@@ -169,6 +203,16 @@ impl Framebuffer {
     /// [`Error::ImageSize`] for a side outside `1..=MAX_IMAGE_SIZE`, [`Error::TileSize`] for a
     /// tile size that is not a power of two in `8..=1024`.
     pub fn with_tile_size(width: u32, height: u32, tile_size: u32) -> Result<Self, Error> {
+        Self::multisampled(width, height, tile_size, 1)
+    }
+
+    /// A framebuffer with `samples` samples per pixel, at the positions of
+    /// [`SamplePattern::with_count`], in tiles of `tile_size × tile_size` pixels.
+    ///
+    /// # Errors
+    /// As [`Framebuffer::with_tile_size`], and [`Error::Samples`] for a sample count without
+    /// a pattern.
+    pub fn multisampled(width: u32, height: u32, tile_size: u32, samples: u32) -> Result<Self, Error> {
         let valid = 1..=MAX_IMAGE_SIZE;
         if !valid.contains(&width) || !valid.contains(&height) {
             return Err(Error::ImageSize { width, height });
@@ -176,14 +220,16 @@ impl Framebuffer {
         if !tile_size.is_power_of_two() || !(8..=1024).contains(&tile_size) {
             return Err(Error::TileSize(tile_size));
         }
+        let pattern = SamplePattern::with_count(samples).ok_or(Error::Samples(samples))?;
         let tiles_x = width.div_ceil(tile_size);
         let tiles_y = height.div_ceil(tile_size);
-        let len = (tiles_x * tiles_y) as usize * (tile_size * tile_size) as usize;
+        let len = (tiles_x * tiles_y) as usize * (tile_size * tile_size) as usize * pattern.count();
         Ok(Self {
             width,
             height,
             tile_size,
             tiles_x,
+            pattern,
             color: vec![Clear::BLACK.color; len],
             depth: vec![Clear::BLACK.depth; len],
             visibility: vec![NO_TRIANGLE; len],
@@ -218,7 +264,24 @@ impl Framebuffer {
     /// Total number of tiles.
     #[must_use]
     pub fn tile_count(&self) -> usize {
-        self.color.len() / (self.tile_size * self.tile_size) as usize
+        self.pending.len()
+    }
+
+    /// Where in each pixel coverage is sampled.
+    #[must_use]
+    pub fn sample_pattern(&self) -> SamplePattern {
+        self.pattern
+    }
+
+    /// Samples per pixel.
+    #[must_use]
+    pub fn samples(&self) -> usize {
+        self.pattern.count()
+    }
+
+    /// Values per tile in each buffer: every sample of every pixel of the tile storage.
+    fn tile_len(&self) -> usize {
+        (self.tile_size * self.tile_size) as usize * self.samples()
     }
 
     /// The whole image as a rectangle.
@@ -234,21 +297,21 @@ impl Framebuffer {
 
     /// Every tile, as disjoint mutable borrows, in row-major tile order.
     pub fn tiles_mut(&mut self) -> impl IndexedParallelIterator<Item = Tile<'_>> {
-        let (size, tiles_x) = (self.tile_size, self.tiles_x);
+        let (size, tiles_x, samples) = (self.tile_size, self.tiles_x, self.samples());
         let image = self.rect();
-        let block = (size * size) as usize;
+        let block = self.tile_len();
         let planes = self.color.par_chunks_mut(block).zip(self.depth.par_chunks_mut(block));
         let planes = planes.zip(self.visibility.par_chunks_mut(block)).zip(self.pending.par_iter_mut());
         planes.enumerate().map(move |(index, (((color, depth), visibility), pending))| {
             let rect = tile_rect(index, size, tiles_x, image);
-            Tile { index, rect, size, color, depth, visibility, pending }
+            Tile { index, rect, size, samples, color, depth, visibility, pending }
         })
     }
 
     /// The colours of tile `index` and the pixels of the image it holds.
     #[must_use]
     pub fn tile_colors(&self, index: usize) -> (PixelRect, TileColors<'_>) {
-        let block = (self.tile_size * self.tile_size) as usize;
+        let block = self.tile_len();
         let colors = match self.pending[index] {
             Some(clear) => TileColors::Uniform(clear.color),
             None => TileColors::Stored(&self.color[index * block..][..block]),
@@ -256,40 +319,60 @@ impl Framebuffer {
         (tile_rect(index, self.tile_size, self.tiles_x, self.rect()), colors)
     }
 
-    /// The colour of pixel `(x, y)`.
+    /// The colour of pixel `(x, y)`: the mean of its samples' colours.
     ///
     /// # Panics
     /// If the pixel is outside the image.
     #[must_use]
     pub fn color(&self, x: u32, y: u32) -> Vec3 {
-        let (tile, i) = self.offset(x, y);
+        mean((0..self.samples()).map(|s| self.sample_color(x, y, s)))
+    }
+
+    /// The colour of sample `s` of pixel `(x, y)`.
+    ///
+    /// # Panics
+    /// If the pixel is outside the image or the sample does not exist.
+    #[must_use]
+    pub fn sample_color(&self, x: u32, y: u32, s: usize) -> Vec3 {
+        let (tile, i) = self.offset(x, y, s);
         self.pending[tile].map_or(self.color[i], |clear| clear.color)
     }
 
-    /// The depth of pixel `(x, y)`.
+    /// The depth of pixel `(x, y)` (of its first sample).
     ///
     /// # Panics
     /// If the pixel is outside the image.
     #[must_use]
     pub fn depth(&self, x: u32, y: u32) -> f32 {
-        let (tile, i) = self.offset(x, y);
+        self.sample_depth(x, y, 0)
+    }
+
+    /// The depth of sample `s` of pixel `(x, y)`.
+    ///
+    /// # Panics
+    /// If the pixel is outside the image or the sample does not exist.
+    #[must_use]
+    pub fn sample_depth(&self, x: u32, y: u32, s: usize) -> f32 {
+        let (tile, i) = self.offset(x, y, s);
         self.pending[tile].map_or(self.depth[i], |clear| clear.depth)
     }
 
-    /// Pixel `(x, y)` for writing (the reference rasterizer's access), in a tile without a
-    /// pending clear.
-    pub(crate) fn pixel_mut(&mut self, x: u32, y: u32) -> PixelMut<'_> {
-        let (tile, i) = self.offset(x, y);
+    /// Sample `s` of pixel `(x, y)` for writing (the reference rasterizer's access), in a
+    /// tile without a pending clear.
+    pub(crate) fn sample_mut(&mut self, x: u32, y: u32, s: usize) -> PixelMut<'_> {
+        let (tile, i) = self.offset(x, y, s);
         debug_assert!(self.pending[tile].is_none(), "drawing into a tile with a pending clear");
         PixelMut { color: &mut self.color[i], depth: &mut self.depth[i], visibility: &mut self.visibility[i] }
     }
 
-    /// The tile that holds pixel `(x, y)` and the pixel's storage index.
-    fn offset(&self, x: u32, y: u32) -> (usize, usize) {
+    /// The tile that holds sample `s` of pixel `(x, y)`, and the sample's storage index.
+    fn offset(&self, x: u32, y: u32, s: usize) -> (usize, usize) {
         assert!(x < self.width && y < self.height, "pixel ({x}, {y}) outside {}×{}", self.width, self.height);
-        let s = self.tile_size;
-        let tile = (y / s * self.tiles_x + x / s) as usize;
-        (tile, tile * (s * s) as usize + ((y % s) * s + x % s) as usize)
+        assert!(s < self.samples(), "sample {s} of {}", self.samples());
+        let size = self.tile_size;
+        let tile = (y / size * self.tiles_x + x / size) as usize;
+        let plane = (size * size) as usize;
+        (tile, tile * self.tile_len() + s * plane + ((y % size) * size + x % size) as usize)
     }
 }
 

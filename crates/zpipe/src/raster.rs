@@ -5,7 +5,9 @@
 //! the fragment stage turns into depth and interpolation weights.
 //!
 //! Edge functions are stepped incrementally in exact integers (`E += dx · 256` per pixel), so
-//! every value equals the one [`crate::raster_ref`] computes from scratch.
+//! every value equals the one [`crate::raster_ref`] computes from scratch. A multisampled
+//! tile is rasterized sample plane by sample plane, each as a single-sampled tile with the
+//! triangle moved by the sample's offset ([`crate::samples`]).
 
 use wide::bytemuck::cast;
 use wide::{f32x4, i32x4};
@@ -13,6 +15,7 @@ use wide::{f32x4, i32x4};
 use crate::fixed::{SUBPIXEL_BITS, SUBPIXEL_ONE, pixel_centre};
 use crate::fragment;
 use crate::framebuffer::{PixelRect, Tile};
+use crate::samples::{SamplePattern, sample_triangle};
 use crate::setup::TriangleSetup;
 use crate::state::DepthMode;
 
@@ -55,6 +58,45 @@ const LANES: usize = 4;
 
 /// Pixel offsets of the lanes of a group.
 const LANE_OFFSETS: [i32; LANES] = [0, 1, 2, 3];
+
+/// Calls `covered(plane, x, y, e)` for every sample of `tile` that `tri` covers, plane by
+/// plane, with the sample's edge values `e`.
+#[inline]
+pub fn rasterize_samples(
+    tri: &TriangleSetup,
+    pattern: SamplePattern,
+    tile: &mut Tile<'_>,
+    mut covered: impl FnMut(&mut Tile<'_>, u32, u32, [i64; 3]),
+) {
+    if tile.samples == 1 {
+        return rasterize(tri, tile.rect, |x, y, e| covered(tile, x, y, e));
+    }
+    for (s, offset) in pattern.offsets().enumerate() {
+        if let Some(at_sample) = sample_triangle(tri, offset) {
+            let mut plane = tile.plane(s);
+            rasterize(&at_sample, plane.rect, |x, y, e| covered(&mut plane, x, y, e));
+        }
+    }
+}
+
+/// [`resolve_visibility`] for every sample of `tile`, plane by plane.
+#[inline]
+pub fn resolve_sample_visibility(
+    tri: &TriangleSetup,
+    id: u32,
+    depth_mode: DepthMode,
+    pattern: SamplePattern,
+    tile: &mut Tile<'_>,
+) {
+    if tile.samples == 1 {
+        return resolve_visibility(tri, id, depth_mode, tile);
+    }
+    for (s, offset) in pattern.offsets().enumerate() {
+        if let Some(at_sample) = sample_triangle(tri, offset) {
+            resolve_visibility(&at_sample, id, depth_mode, &mut tile.plane(s));
+        }
+    }
+}
 
 /// Rasterization fused with the visibility pass, four pixels at a time: for every pixel
 /// centre of `tile` that `tri` covers and whose depth passes `depth_mode`, stores `id` (and

@@ -5,8 +5,12 @@
 //! the edge classification the fast path uses. No tiles, no incremental stepping, one
 //! thread. Its coverage feeds the same fragment stage as the fast path's, so images from the
 //! two must be identical, byte for byte.
+//!
+//! With multisampling, each sample point is tested directly — the pixel centre plus the
+//! sample's offset — over every pixel within one pixel of the triangle's box.
 
 use crate::fixed::pixel_centre;
+use crate::framebuffer::PixelRect;
 use crate::setup::{FixedPoint, TriangleSetup, orient2d};
 
 /// `1/ε` of the perturbation. `K² · |E| ≥ 2^60` outweighs `K · |dx| + |dy| < 2^56` whenever
@@ -25,7 +29,14 @@ fn nudged_orient2d(a: FixedPoint, b: FixedPoint, p: FixedPoint) -> i128 {
 /// The edge values at the centre of pixel `(x, y)` if `tri` covers it.
 #[must_use]
 pub fn coverage(tri: &TriangleSetup, x: u32, y: u32) -> Option<[i64; 3]> {
-    let p = [pixel_centre(i64::from(x)), pixel_centre(i64::from(y))];
+    sample_coverage(tri, x, y, [0, 0])
+}
+
+/// The edge values at the sample `offset` sub-pixels from the centre of pixel `(x, y)` if
+/// `tri` covers it.
+#[must_use]
+pub fn sample_coverage(tri: &TriangleSetup, x: u32, y: u32, offset: [i32; 2]) -> Option<[i64; 3]> {
+    let p = [pixel_centre(i64::from(x)) + i64::from(offset[0]), pixel_centre(i64::from(y)) + i64::from(offset[1])];
     let edge = |i: usize| (tri.vertex((i + 1) % 3), tri.vertex((i + 2) % 3));
     let inside = (0..3).all(|i| {
         let (a, b) = edge(i);
@@ -40,6 +51,27 @@ pub fn rasterize(tri: &TriangleSetup, mut covered: impl FnMut(u32, u32, [i64; 3]
     for y in tri.bbox.y0..tri.bbox.y1 {
         for x in tri.bbox.x0..tri.bbox.x1 {
             if let Some(e) = coverage(tri, x, y) {
+                covered(x, y, e);
+            }
+        }
+    }
+}
+
+/// Calls `covered(x, y, e)` for every pixel of `image` whose sample at `offset` `tri`
+/// covers, testing every pixel within one pixel of its bounding box: a sample is less than
+/// half a pixel from its centre.
+pub fn rasterize_sample(
+    tri: &TriangleSetup,
+    offset: [i32; 2],
+    image: PixelRect,
+    mut covered: impl FnMut(u32, u32, [i64; 3]),
+) {
+    let b = tri.bbox;
+    let (x0, y0) = (b.x0.saturating_sub(1).max(image.x0), b.y0.saturating_sub(1).max(image.y0));
+    let (x1, y1) = ((b.x1 + 1).min(image.x1), (b.y1 + 1).min(image.y1));
+    for y in y0..y1 {
+        for x in x0..x1 {
+            if let Some(e) = sample_coverage(tri, x, y, offset) {
                 covered(x, y, e);
             }
         }

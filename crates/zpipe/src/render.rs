@@ -49,12 +49,9 @@ impl SceneRenderer {
     /// As [`SceneRenderer::new`], and [`Error::TileSize`].
     pub fn with_options(scene: &Scene, rasterizer: Rasterizer, tile_size: u32) -> Result<Self, Error> {
         let image = scene.image;
-        if image.samples != 1 {
-            return Err(Error::Samples(image.samples));
-        }
         scene.camera.validate()?;
         Ok(Self {
-            framebuffer: Framebuffer::with_tile_size(image.width, image.height, tile_size)?,
+            framebuffer: Framebuffer::multisampled(image.width, image.height, tile_size, image.samples)?,
             clear: Clear { color: image.background, depth: 1.0 },
             encoding: scene.render.output,
             triangles: scene.triangle_count(),
@@ -246,6 +243,6 @@ where
             (RasterState::PAINTER, Some(painter::back_to_front(&meshes)))
         }
     };
-    let state = state.with_cull(scene.render.cull);
+    let state = state.with_cull(scene.render.cull).with_antialias(scene.render.antialias);
     Ok(Box::new(Prepared { objects, painter_order, state, pipeline: Pipeline::new(rasterizer) }))
 }

@@ -1,8 +1,9 @@
 //! Stage 6, resolve: the framebuffer's linear float colours become 8-bit output pixels.
 //!
-//! In: the framebuffer. Out: RGB8 bytes, row 0 at the top. The conversion is llvmpipe's
-//! float → UNORM8 conversion bit for bit, so identical float colours give identical bytes in
-//! both renderers.
+//! In: the framebuffer. Out: RGB8 bytes, row 0 at the top. A multisampled pixel's colour is
+//! the mean of its samples' colours, in `f32` and before the encoding, as llvmpipe resolves.
+//! The conversion is llvmpipe's float → UNORM8 conversion bit for bit, so identical float
+//! colours give identical bytes in both renderers.
 
 use glam::Vec3;
 use rayon::prelude::*;
@@ -56,6 +57,15 @@ pub fn encode(color: Vec3, encoding: Encoding) -> [u8; 3] {
     [channel(color.x), channel(color.y), channel(color.z)]
 }
 
+/// The mean of a pixel's sample colours: summed in sample order, then scaled.
+#[inline]
+#[must_use]
+pub fn mean(samples: impl ExactSizeIterator<Item = Vec3>) -> Vec3 {
+    let n = samples.len();
+    let sum = samples.fold(Vec3::ZERO, |sum, c| sum + c);
+    if n == 1 { sum } else { sum * (1.0 / n as f32) }
+}
+
 /// The whole image as row-major RGB8 (row 0 at the top), into `out` (allocation reused).
 ///
 /// Works band by band (a row of tiles): each band of the output is one contiguous slice, so
@@ -63,6 +73,7 @@ pub fn encode(color: Vec3, encoding: Encoding) -> [u8; 3] {
 pub fn to_rgb8(framebuffer: &Framebuffer, encoding: Encoding, out: &mut Vec<u8>) {
     let (width, height) = (framebuffer.width() as usize, framebuffer.height() as usize);
     let (size, tiles_x) = (framebuffer.tile_size() as usize, framebuffer.tiles_x() as usize);
+    let (samples, plane) = (framebuffer.samples(), size * size);
     out.resize(width * height * 3, 0);
     out.par_chunks_mut(width * 3 * size).enumerate().for_each(|(band, rows)| {
         for tile in band * tiles_x..(band + 1) * tiles_x {
@@ -74,9 +85,18 @@ pub fn to_rgb8(framebuffer: &Framebuffer, encoding: Encoding, out: &mut Vec<u8>)
                     let rgb = encode(color, encoding);
                     dst_rows.for_each(|r| rows[r].chunks_exact_mut(3).for_each(|px| px.copy_from_slice(&rgb)));
                 }
-                TileColors::Stored(colors) => {
+                TileColors::Stored(colors) if samples == 1 => {
                     for (r, src) in dst_rows.zip(colors.chunks_exact(size)) {
                         for (px, &c) in rows[r].chunks_exact_mut(3).zip(&src[..w]) {
+                            px.copy_from_slice(&encode(c, encoding));
+                        }
+                    }
+                }
+                TileColors::Stored(colors) => {
+                    for (ty, r) in dst_rows.enumerate() {
+                        for (tx, px) in rows[r].chunks_exact_mut(3).enumerate() {
+                            let pixel = ty * size + tx;
+                            let c = mean((0..samples).map(|s| colors[s * plane + pixel]));
                             px.copy_from_slice(&encode(c, encoding));
                         }
                     }

@@ -9,7 +9,7 @@ use crate::camera::Camera;
 use crate::mesh::{Mesh, NormalsMode};
 use crate::resolve::Encoding;
 use crate::shading::{Material, PointLight};
-use crate::state::CullMode;
+use crate::state::{Antialias, CullMode};
 use crate::transform::Transform;
 
 /// How hidden surfaces are removed.
@@ -89,6 +89,7 @@ named!(Lighting { "world" => World, "games101" => Games101 });
 named!(CullMode { "none" => None, "back" => Back, "front" => Front });
 named!(NormalsMode { "auto" => Auto, "file" => File, "face" => Face, "smooth" => Smooth });
 named!(Encoding { "linear" => Linear, "srgb" => Srgb });
+named!(Antialias { "msaa" => Msaa, "ssaa" => Ssaa });
 
 /// The output image.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -97,7 +98,7 @@ pub struct ImageSettings {
     pub width: u32,
     /// Height in pixels.
     pub height: u32,
-    /// Coverage samples per pixel (only 1 for now).
+    /// Coverage samples per pixel: 1, 2, 4, 8 or 16 ([`crate::samples::SamplePattern`]).
     pub samples: u32,
     /// Linear RGB colour of pixels no triangle covers.
     pub background: Vec3,
@@ -129,6 +130,8 @@ pub struct RenderSettings {
     pub ambient_per_light: bool,
     /// Encoding of the 8-bit output.
     pub output: Encoding,
+    /// How pixels with several samples are shaded.
+    pub antialias: Antialias,
 }
 
 impl Default for RenderSettings {
@@ -143,6 +146,7 @@ impl Default for RenderSettings {
             ambient: Vec3::splat(10.0),
             ambient_per_light: false,
             output: Encoding::Linear,
+            antialias: Antialias::Msaa,
         }
     }
 }

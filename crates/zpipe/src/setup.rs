@@ -17,6 +17,7 @@ use glam::Vec4;
 use crate::clip::{ClipVolume, MAX_POLYGON};
 use crate::fixed::{self, GUARD_BAND_PX, first_pixel_at_or_after, last_pixel_at_or_before};
 use crate::framebuffer::PixelRect;
+use crate::samples::Viewport;
 use crate::shader::{ClipVertex, Varyings};
 use crate::state::CullMode;
 
@@ -83,7 +84,8 @@ pub struct TriangleSetup {
     /// The snapped vertices, in positive (clockwise-as-displayed) order; each coordinate is
     /// below `2^23` in magnitude (the fixed-point budget), so `i32` holds it.
     pub vertices: [[i32; 2]; 3],
-    /// The pixels whose centres can be covered, clamped to the viewport; never empty.
+    /// The pixels with a sample that can be covered (with one sample per pixel: whose
+    /// centres can be), clamped to the viewport; never empty.
     pub bbox: PixelRect,
     /// `1 / (2 · area)` in sub-pixel² units, to turn edge values into barycentrics.
     pub inv_area: f32,
@@ -285,15 +287,21 @@ impl ScreenVertex {
     }
 }
 
-/// The pixels whose centres lie inside the snapped bounding box, clamped to the viewport.
+/// The pixels of `viewport` with a sample inside the snapped bounding box of `p` (with one
+/// sample: whose centres lie inside it).
 #[inline]
-fn pixel_bounds(p: &[FixedPoint; 3], viewport: PixelRect) -> Option<PixelRect> {
-    let axis = |i: usize, hi: u32| {
-        let lo = first_pixel_at_or_after(p[0][i].min(p[1][i]).min(p[2][i])).max(0);
-        let last = last_pixel_at_or_before(p[0][i].max(p[1][i]).max(p[2][i])).min(i64::from(hi) - 1);
-        (lo <= last).then(|| (lo as u32, last as u32 + 1))
+pub(crate) fn pixel_bounds(p: &[FixedPoint; 3], viewport: Viewport) -> Option<PixelRect> {
+    let (rect, span) = (viewport.rect, viewport.span);
+    let axis = |i: usize, (lo, hi): (u32, u32)| {
+        let min = p[0][i].min(p[1][i]).min(p[2][i]);
+        let max = p[0][i].max(p[1][i]).max(p[2][i]);
+        // The first pixel whose last sample is at or after `min`, the last whose first is at
+        // or before `max`.
+        let first = first_pixel_at_or_after(min, span.hi[i]).max(i64::from(lo));
+        let last = last_pixel_at_or_before(max, span.lo[i]).min(i64::from(hi) - 1);
+        (first <= last).then(|| (first as u32, last as u32 + 1))
     };
-    let ((x0, x1), (y0, y1)) = (axis(0, viewport.x1)?, axis(1, viewport.y1)?);
+    let ((x0, x1), (y0, y1)) = (axis(0, (rect.x0, rect.x1))?, axis(1, (rect.y0, rect.y1))?);
     Some(PixelRect { x0, y0, x1, y1 })
 }
 
@@ -306,16 +314,17 @@ fn pixel_bounds(p: &[FixedPoint; 3], viewport: PixelRect) -> Option<PixelRect> {
 /// covered twice and no piece shows the wrong face.
 pub fn setup_polygon<V: Varyings>(
     polygon: &[ClipVertex<V>],
-    viewport: PixelRect,
+    viewport: Viewport,
     cull: CullMode,
     draw: u32,
     out: &mut SetUp<V>,
 ) {
     debug_assert!((3..=MAX_POLYGON).contains(&polygon.len()));
-    debug_assert_eq!((viewport.x0, viewport.y0), (0, 0));
+    debug_assert_eq!((viewport.rect.x0, viewport.rect.y0), (0, 0));
     // The unclipped triangle is by far the common case: no polygon-sized buffer for it.
     if let [a, b, c] = polygon {
-        let (Some(a), Some(b), Some(c)) = (to_window(a, viewport), to_window(b, viewport), to_window(c, viewport))
+        let (Some(a), Some(b), Some(c)) =
+            (to_window(a, viewport.rect), to_window(b, viewport.rect), to_window(c, viewport.rect))
         else {
             return;
         };
@@ -326,10 +335,10 @@ pub fn setup_polygon<V: Varyings>(
         }
         return;
     }
-    let Some(first) = to_window(&polygon[0], viewport) else { return };
+    let Some(first) = to_window(&polygon[0], viewport.rect) else { return };
     let mut window = [first; MAX_POLYGON];
     for (w, v) in window.iter_mut().zip(polygon).skip(1) {
-        let Some(snapped) = to_window(v, viewport) else { return };
+        let Some(snapped) = to_window(v, viewport.rect) else { return };
         *w = snapped;
     }
     let window = &window[..polygon.len()];
@@ -353,7 +362,7 @@ fn facing(area: i64, cull: CullMode) -> Option<bool> {
 #[inline]
 pub fn setup_mesh_triangle<V>(
     v: [ScreenVertex; 3],
-    viewport: PixelRect,
+    viewport: Viewport,
     cull: CullMode,
     (draw, triangle): (u32, u32),
     out: &mut SetUp<V>,
@@ -371,7 +380,7 @@ pub fn setup_mesh_triangle<V>(
 fn store_triangle<V: Varyings>(
     tri: [WindowVertex<V>; 3],
     front_facing: bool,
-    viewport: PixelRect,
+    viewport: Viewport,
     draw: u32,
     out: &mut SetUp<V>,
 ) {
@@ -404,7 +413,7 @@ fn setup_triangle(
     positions: [FixedPoint; 3],
     depth: [f32; 3],
     front_facing: bool,
-    viewport: PixelRect,
+    viewport: Viewport,
 ) -> Option<TriangleSetup> {
     // Swapped as scalars: selecting whole arrays makes the compiler copy them through memory.
     let [a, b, c] = positions;
@@ -432,7 +441,7 @@ mod tests {
 
     fn setup_all(polygon: &[ClipVertex<()>], cull: CullMode) -> SetUp<()> {
         let mut out = SetUp::default();
-        setup_polygon(polygon, VIEWPORT, cull, 0, &mut out);
+        setup_polygon(polygon, VIEWPORT.into(), cull, 0, &mut out);
         out
     }
 

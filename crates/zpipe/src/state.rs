@@ -43,6 +43,18 @@ impl DepthMode {
     pub const OFF: Self = Self { test_less: false, write: false };
 }
 
+/// How a pixel with several samples is shaded (with one sample both are the same).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum Antialias {
+    /// Multisampling: once per pixel for each triangle its samples show, at the pixel centre,
+    /// the colour going to those samples.
+    #[default]
+    Msaa,
+    /// Supersampling: every sample shaded at its own position. Slower; the reference MSAA is
+    /// checked against (they agree wherever a triangle's colour is constant).
+    Ssaa,
+}
+
 /// Everything fixed-function about a pass.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct RasterState {
@@ -50,18 +62,26 @@ pub struct RasterState {
     pub cull: CullMode,
     /// Depth test and write.
     pub depth: DepthMode,
+    /// How multisampled pixels are shaded.
+    pub antialias: Antialias,
 }
 
 impl RasterState {
     /// Visibility by z-buffer, nothing culled.
-    pub const Z_BUFFER: Self = Self { cull: CullMode::None, depth: DepthMode::LESS_WRITE };
+    pub const Z_BUFFER: Self = Self { cull: CullMode::None, depth: DepthMode::LESS_WRITE, antialias: Antialias::Msaa };
     /// Visibility by drawing order (the painter's algorithm), nothing culled.
-    pub const PAINTER: Self = Self { cull: CullMode::None, depth: DepthMode::OFF };
+    pub const PAINTER: Self = Self { cull: CullMode::None, depth: DepthMode::OFF, antialias: Antialias::Msaa };
 
     /// The same state with another cull mode.
     #[must_use]
     pub const fn with_cull(self, cull: CullMode) -> Self {
         Self { cull, ..self }
+    }
+
+    /// The same state with another way of shading multisampled pixels.
+    #[must_use]
+    pub const fn with_antialias(self, antialias: Antialias) -> Self {
+        Self { antialias, ..self }
     }
 }
 

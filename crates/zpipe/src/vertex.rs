@@ -14,8 +14,8 @@
 use rayon::prelude::*;
 
 use crate::clip::ClipVolume;
-use crate::framebuffer::PixelRect;
 use crate::pass::SharedPositions;
+use crate::samples::Viewport;
 use crate::setup::ScreenVertex;
 use crate::shader::{ClipVertex, Shader};
 
@@ -51,7 +51,7 @@ impl<V> Default for ShadedVertices<V> {
 }
 
 /// The clip volume and viewport that vertices are projected into.
-pub type Screen<'a> = (&'a ClipVolume, PixelRect);
+pub type Screen<'a> = (&'a ClipVolume, Viewport);
 
 /// Shades every vertex of `vertices` for `screen` into `out` (whose allocations are reused).
 pub fn process<S: Shader>(
@@ -65,7 +65,7 @@ pub fn process<S: Shader>(
         .with_min_len(VERTICES_PER_TASK)
         .map(|v| {
             let clip = shader.vertex(v);
-            (clip, ScreenVertex::new(clip.position, volume, viewport))
+            (clip, ScreenVertex::new(clip.position, volume, viewport.rect))
         })
         .unzip_into_vecs(&mut out.clip, &mut out.screen);
 }
@@ -84,7 +84,7 @@ pub fn process_shared<S: Shader>(
         .representatives
         .par_iter()
         .with_min_len(VERTICES_PER_TASK)
-        .map(|&v| ScreenVertex::new(shader.vertex(&vertices[v as usize]).position, volume, viewport))
+        .map(|&v| ScreenVertex::new(shader.vertex(&vertices[v as usize]).position, volume, viewport.rect))
         .collect_into_vec(&mut out.shared_screen);
 }
 
@@ -131,7 +131,7 @@ impl<S: Shader> Shaded<'_, S> {
     pub fn screen(&self, i: usize, (volume, viewport): Screen<'_>) -> ScreenVertex {
         match self.stored {
             Some(stored) => stored.screen[i],
-            None => ScreenVertex::new(self.shader.vertex(&self.vertices[i]).position, volume, viewport),
+            None => ScreenVertex::new(self.shader.vertex(&self.vertices[i]).position, volume, viewport.rect),
         }
     }
 
@@ -173,7 +173,7 @@ mod tests {
             })
             .collect();
         let volume = ClipVolume::new(320, 200);
-        let screen = (&volume, PixelRect { x0: 0, y0: 0, x1: 320, y1: 200 });
+        let screen = (&volume, crate::framebuffer::PixelRect { x0: 0, y0: 0, x1: 320, y1: 200 }.into());
         let mut out = ShadedVertices::default();
         process(&shader, &vertices, screen, &mut out);
         let stored = Shaded { shader: &shader, vertices: &vertices, stored: Some(&out), shared: None };

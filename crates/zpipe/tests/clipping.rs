@@ -423,10 +423,10 @@ fn set_up_triangles(triangle: &ClipTriangle, (width, height): (u32, u32)) -> Vec
     let volume = ClipVolume::new(width, height);
     match clip::classify(&volume, &vertices) {
         Classification::Outside => {}
-        Classification::Inside => setup_polygon(&vertices, viewport, CullMode::None, 0, &mut out),
+        Classification::Inside => setup_polygon(&vertices, viewport.into(), CullMode::None, 0, &mut out),
         Classification::Crossing(planes) => {
             if let Some(polygon) = clip_triangle(&volume, &vertices, planes) {
-                setup_polygon(polygon.vertices(), viewport, CullMode::None, 0, &mut out);
+                setup_polygon(polygon.vertices(), viewport.into(), CullMode::None, 0, &mut out);
             }
         }
     }

@@ -2,28 +2,32 @@
 //!
 //! * The tiled rasterizer against the reference rasterizer, bit for bit, on random triangles
 //!   of every awkward kind.
-//! * Watertightness: triangulated rectangles cover every pixel centre inside exactly once.
+//! * Watertightness: triangulated rectangles cover every pixel centre inside exactly once,
+//!   and with multisampling every sample point inside exactly once.
 //! * The fill rule on centres exactly on vertices and edges, as hand-drawn masks.
 
 mod common;
 
 use common::{
     CULL_MODES, ClipTriangle, RASTERIZERS, TILE_SIZES, any_magnitude, at_raster, bit_difference, coverage_counts,
-    mask_text, raster_triangle, render_tagged,
+    mask_text, raster_triangle, render_tagged, render_tagged_samples, sample_coverage_counts,
 };
 use glam::Vec4;
 use proptest::prelude::*;
 use proptest::{array, collection, sample};
+use zpipe::samples::{SAMPLE_COUNTS, SamplePattern};
 use zpipe::{CullMode, RasterState, Rasterizer};
 
 /// Sub-pixel units per pixel (8 sub-pixel bits).
 const SUBPIXEL: i64 = 256;
 
-/// A random scene for the oracle: an image, a tile size and triangles in clip space.
+/// A random scene for the oracle: an image, a tile size, samples per pixel and triangles in
+/// clip space.
 #[derive(Clone, Debug)]
 struct OracleCase {
     size: (u32, u32),
     tile_size: u32,
+    samples: u32,
     triangles: Vec<ClipTriangle>,
 }
 
@@ -110,14 +114,16 @@ fn triangle(size: (u32, u32), tile_size: u32) -> impl Strategy<Value = ClipTrian
     ]
 }
 
-/// Images of 1 to 200 pixels a side, every tile size, up to a dozen triangles.
+/// Images of 1 to 200 pixels a side, every tile size, every sample count (one sample in
+/// half the cases), up to a dozen triangles.
 fn oracle_case() -> impl Strategy<Value = OracleCase> {
-    (1u32..=200, 1u32..=200, sample::select(TILE_SIZES.to_vec()))
-        .prop_flat_map(|(w, h, tile_size)| {
+    let samples = prop_oneof![1 => sample::select(SAMPLE_COUNTS.to_vec()), 1 => Just(1)];
+    (1u32..=200, 1u32..=200, sample::select(TILE_SIZES.to_vec()), samples)
+        .prop_flat_map(|(w, h, tile_size, samples)| {
             let size = (w, h);
-            (Just(size), Just(tile_size), collection::vec(triangle(size, tile_size), 1..=12))
+            (Just(size), Just(tile_size), Just(samples), collection::vec(triangle(size, tile_size), 1..=12))
         })
-        .prop_map(|(size, tile_size, triangles)| OracleCase { size, tile_size, triangles })
+        .prop_map(|(size, tile_size, samples, triangles)| OracleCase { size, tile_size, samples, triangles })
 }
 
 proptest! {
@@ -125,13 +131,16 @@ proptest! {
 
     /// The reference rasterizer's framebuffer is laid out in 64-pixel tiles whatever the
     /// tiled one uses, so the comparison also shows that the tile size never changes a bit.
+    /// Every sample's colour and depth is compared.
     #[test]
     fn tiled_rasterizer_matches_the_reference_bit_for_bit(case in oracle_case()) {
+        let (tiled_layout, reference_layout) = ((case.tile_size, case.samples), (64, case.samples));
         for cull in CULL_MODES {
             for state in [RasterState::Z_BUFFER, RasterState::PAINTER] {
                 let state = state.with_cull(cull);
-                let tiled = render_tagged(&case.triangles, case.size, case.tile_size, Rasterizer::Tiled, state);
-                let reference = render_tagged(&case.triangles, case.size, 64, Rasterizer::Reference, state);
+                let render = |layout, rasterizer| render_tagged_samples(&case.triangles, case.size, layout, rasterizer, state);
+                let tiled = render(tiled_layout, Rasterizer::Tiled);
+                let reference = render(reference_layout, Rasterizer::Reference);
                 let difference = bit_difference(&tiled, &reference);
                 prop_assert!(difference.is_none(), "{state:?}: {}", difference.unwrap_or_default());
             }
@@ -226,9 +235,52 @@ fn boundary(rect: Rect, extra: &[Vec<f64>; 4]) -> Vec<[i64; 2]> {
     ring
 }
 
+/// Whether the sample `offset` sub-pixels from the centre of pixel `(x, y)` lies in the
+/// rectangle as the fill rule decides it (as [`rectangle_owns_centre`]).
+fn rectangle_owns_sample(rect: Rect, x: u32, y: u32, offset: [i32; 2]) -> bool {
+    let (sx, sy) = (
+        i64::from(x) * SUBPIXEL + SUBPIXEL / 2 + i64::from(offset[0]),
+        i64::from(y) * SUBPIXEL + SUBPIXEL / 2 + i64::from(offset[1]),
+    );
+    rect.x0 <= sx && sx < rect.x1 && rect.y0 < sy && sy <= rect.y1
+}
+
+/// Sample counts the watertightness tests try with multisampling.
+const WATERTIGHT_SAMPLES: [u32; 2] = [4, 16];
+
+/// Asserts that `triangles` cover exactly the samples the rectangle owns, each once, with
+/// both rasterizers, with 4 and 16 samples per pixel (in the smallest tiles, which the
+/// most triangles straddle).
+fn assert_covers_samples_once(triangles: &[ClipTriangle], rect: Rect) -> Result<(), TestCaseError> {
+    let (w, h) = WATERTIGHT_SIZE;
+    for samples in WATERTIGHT_SAMPLES {
+        let pattern = SamplePattern::with_count(samples).expect("a pattern");
+        let expected: Vec<u32> = (0..h)
+            .flat_map(|y| {
+                (0..w).flat_map(move |x| pattern.offsets().map(move |o| rectangle_owns_sample(rect, x, y, o)))
+            })
+            .map(u32::from)
+            .collect();
+        for rasterizer in RASTERIZERS {
+            let hits = sample_coverage_counts(triangles, WATERTIGHT_SIZE, (TILE_SIZES[0], samples), rasterizer);
+            let wrong = hits.iter().zip(&expected).position(|(a, b)| a != b);
+            prop_assert!(
+                wrong.is_none(),
+                "{rasterizer:?}, {samples} samples: sample {} of pixel {} covered {} times, expected {}",
+                wrong.unwrap_or(0) % samples as usize,
+                wrong.unwrap_or(0) / samples as usize,
+                hits[wrong.unwrap_or(0)],
+                expected[wrong.unwrap_or(0)],
+            );
+        }
+    }
+    Ok(())
+}
+
 /// Asserts that `triangles` cover exactly the centres the rectangle owns, each once, with both
-/// rasterizers and every tile size.
+/// rasterizers and every tile size, and exactly its samples with multisampling.
 fn assert_covers_rectangle_once(triangles: &[ClipTriangle], rect: Rect) -> Result<(), TestCaseError> {
+    assert_covers_samples_once(triangles, rect)?;
     let (w, h) = WATERTIGHT_SIZE;
     let expected: Vec<u32> =
         (0..h).flat_map(|y| (0..w).map(move |x| u32::from(rectangle_owns_centre(rect, x, y)))).collect();

@@ -13,9 +13,10 @@ use std::sync::Arc;
 
 use glam::DVec3;
 use toml::Value;
+use zpipe::samples::SAMPLE_COUNTS;
 use zpipe::{
-    Camera, CameraError, CullMode, Encoding, Frequency, ImageSettings, Lighting, Material, Mesh, NormalsMode, Object,
-    PointLight, RenderSettings, Rotation, Scene, ShaderKind, Transform, Visibility,
+    Antialias, Camera, CameraError, CullMode, Encoding, Frequency, ImageSettings, Lighting, Material, Mesh,
+    NormalsMode, Object, PointLight, RenderSettings, Rotation, Scene, ShaderKind, Transform, Visibility,
 };
 
 use self::fields::{Context, Field, Range, Section, show_vec};
@@ -30,7 +31,7 @@ const TOP_KEYS: &[&str] = &["image", "camera", "render", "light", "object"];
 const IMAGE_KEYS: &[&str] = &["width", "height", "samples", "background"];
 const CAMERA_KEYS: &[&str] = &["eye", "target", "up", "fov_y", "near", "far"];
 const RENDER_KEYS: &[&str] =
-    &["visibility", "shader", "frequency", "cull", "lighting", "ambient", "ambient_per_light", "output"];
+    &["visibility", "shader", "frequency", "cull", "lighting", "ambient", "ambient_per_light", "output", "antialias"];
 const LIGHT_KEYS: &[&str] = &["position", "intensity"];
 const OBJECT_KEYS: &[&str] = &["mesh", "scale", "rotate", "translate", "normals", "material"];
 const ROTATE_KEYS: &[&str] = &["axis", "degrees"];
@@ -102,9 +103,10 @@ fn image(s: &Section, d: ImageSettings) -> Result<ImageSettings> {
         let size = u32::try_from(i).ok().filter(|n| (1..=MAX_SIZE).contains(n));
         size.ok_or_else(|| f.error(format!("expected an integer in 1..={MAX_SIZE}, got {i}")))
     };
-    let samples = |f: &Field| match f.integer()? {
-        1 => Ok(1),
-        n => Err(f.error(format!("must be 1 (multisampling is not implemented yet), got {n}"))),
+    let samples = |f: &Field| {
+        let n = f.integer()?;
+        let count = u32::try_from(n).ok().filter(|n| SAMPLE_COUNTS.contains(n));
+        count.ok_or_else(|| f.error(format!("must be 1, 2, 4, 8 or 16, got {n}")))
     };
     Ok(ImageSettings {
         width: s.read("width", d.width, size)?,
@@ -152,6 +154,7 @@ fn render(s: &Section, d: RenderSettings) -> Result<RenderSettings> {
         ambient: s.read("ambient", d.ambient, |f| f.vec3_f32(Range::NonNegative))?,
         ambient_per_light: s.read("ambient_per_light", d.ambient_per_light, Field::boolean)?,
         output: s.read("output", d.output, |f| f.choice(Encoding::NAMES))?,
+        antialias: s.read("antialias", d.antialias, |f| f.choice(Antialias::NAMES))?,
     })
 }
 

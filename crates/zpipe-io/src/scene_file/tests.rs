@@ -50,7 +50,7 @@ const FULL: &str = r#"
 [image]
 width = 320
 height = 240
-samples = 1
+samples = 4
 background = [0.25, 0.5, 1]
 
 [camera]
@@ -70,6 +70,7 @@ lighting = "games101"
 ambient = [1, 2, 3]
 ambient_per_light = true
 output = "srgb"
+antialias = "ssaa"
 
 [[light]]
 position = [1, 2, 3]
@@ -100,7 +101,7 @@ fn a_full_file_sets_every_value() {
     let scene = parse(FULL).unwrap();
     assert_eq!(
         scene.image,
-        ImageSettings { width: 320, height: 240, samples: 1, background: Vec3::new(0.25, 0.5, 1.0) }
+        ImageSettings { width: 320, height: 240, samples: 4, background: Vec3::new(0.25, 0.5, 1.0) }
     );
     let camera = Camera {
         eye: DVec3::new(1.0, 2.0, 3.0),
@@ -120,6 +121,7 @@ fn a_full_file_sets_every_value() {
         ambient: Vec3::new(1.0, 2.0, 3.0),
         ambient_per_light: true,
         output: Encoding::Srgb,
+        antialias: Antialias::Ssaa,
     };
     assert_eq!(scene.render, render);
     let lights = [
@@ -251,7 +253,7 @@ fn unknown_keys_and_tables_list_the_allowed_keys() {
         (
             "[render]\nshadows = true",
             "[render]: unknown key \"shadows\" (allowed: visibility, shader, frequency, cull, lighting, \
-             ambient, ambient_per_light, output)",
+             ambient, ambient_per_light, output, antialias)",
         ),
         ("[[light]]\ncolor = 1", "[[light]] #1: unknown key \"color\" (allowed: position, intensity)"),
         (
@@ -351,8 +353,9 @@ fn out_of_range_values_say_the_range() {
         ("[image]\nwidth = 0", "[image].width: expected an integer in 1..=16384, got 0"),
         ("[image]\nwidth = -700", "[image].width: expected an integer in 1..=16384, got -700"),
         ("[image]\nheight = 16385", "[image].height: expected an integer in 1..=16384, got 16385"),
-        ("[image]\nsamples = 4", "[image].samples: must be 1 (multisampling is not implemented yet), got 4"),
-        ("[image]\nsamples = 0", "[image].samples: must be 1 (multisampling is not implemented yet), got 0"),
+        ("[image]\nsamples = 3", "[image].samples: must be 1, 2, 4, 8 or 16, got 3"),
+        ("[image]\nsamples = 0", "[image].samples: must be 1, 2, 4, 8 or 16, got 0"),
+        ("[image]\nsamples = 32", "[image].samples: must be 1, 2, 4, 8 or 16, got 32"),
         ("[image]\nbackground = [0, 1.5, 0]", "[image].background[1]: expected a number in [0, 1], got 1.5"),
         ("[image]\nbackground = [-0.1, 0, 0]", "[image].background[0]: expected a number in [0, 1], got -0.1"),
         ("[camera]\nfov_y = 200", "[camera].fov_y: expected a number in (0, 180), got 200"),

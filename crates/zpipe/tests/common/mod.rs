@@ -96,6 +96,55 @@ pub fn render_tagged(
     draw_tagged(&mut Pipeline::new(rasterizer), triangles, size, tile_size, state)
 }
 
+/// As [`render_tagged`], with `samples` samples per pixel.
+pub fn render_tagged_samples(
+    triangles: &[ClipTriangle],
+    (width, height): (u32, u32),
+    (tile_size, samples): (u32, u32),
+    rasterizer: Rasterizer,
+    state: RasterState,
+) -> Framebuffer {
+    let mut framebuffer = Framebuffer::multisampled(width, height, tile_size, samples).expect("a valid framebuffer");
+    draw_tagged_into(&mut Pipeline::new(rasterizer), triangles, &mut framebuffer, state);
+    framebuffer
+}
+
+/// Draws `triangles` with [`TagShader`] into `framebuffer`, cleared to [`TAG_CLEAR`] first.
+pub fn draw_tagged_into(
+    pipeline: &mut Pipeline<Tag>,
+    triangles: &[ClipTriangle],
+    framebuffer: &mut Framebuffer,
+    state: RasterState,
+) {
+    let buffer = tagged_buffer(triangles);
+    let draws = [Draw::new(&TagShader, &buffer)];
+    let pass = Pass { draws: &draws, order: Order::Submission, state, clear: Some(TAG_CLEAR) };
+    pipeline.run(framebuffer, &pass).expect("submission order names only existing triangles");
+}
+
+/// Which samples of a `width × height` image with `samples` samples per pixel each
+/// triangle covers, summed: index `(y · width + x) · samples + s`. Each triangle is drawn
+/// on its own, so a sample covered twice counts 2.
+pub fn sample_coverage_counts(
+    triangles: &[ClipTriangle],
+    (width, height): (u32, u32),
+    (tile_size, samples): (u32, u32),
+    rasterizer: Rasterizer,
+) -> Vec<u32> {
+    let mut counts = vec![0; (width * height * samples) as usize];
+    for triangle in triangles {
+        let fb = render_tagged_samples(&[*triangle], (width, height), (tile_size, samples), rasterizer, Z_ALWAYS);
+        for (i, count) in counts.iter_mut().enumerate() {
+            let (pixel, s) = (i as u32 / samples, i % samples as usize);
+            *count += u32::from(fb.sample_color(pixel % width, pixel / width, s) != TAG_CLEAR.color);
+        }
+    }
+    counts
+}
+
+/// Every fragment kept: no test, no culling.
+const Z_ALWAYS: RasterState = RasterState::PAINTER;
+
 /// As [`render_tagged`], with a given pipeline (which may have drawn other passes before).
 pub fn draw_tagged(
     pipeline: &mut Pipeline<Tag>,
@@ -104,24 +153,26 @@ pub fn draw_tagged(
     tile_size: u32,
     state: RasterState,
 ) -> Framebuffer {
-    let buffer = tagged_buffer(triangles);
-    let draws = [Draw::new(&TagShader, &buffer)];
-    let pass = Pass { draws: &draws, order: Order::Submission, state, clear: Some(TAG_CLEAR) };
     let mut framebuffer = Framebuffer::with_tile_size(width, height, tile_size).expect("valid image and tile size");
-    pipeline.run(&mut framebuffer, &pass).expect("submission order names only existing triangles");
+    draw_tagged_into(pipeline, triangles, &mut framebuffer, state);
     framebuffer
 }
 
-/// The bits of every colour channel and the depth of pixel `(x, y)`.
-fn pixel_bits(framebuffer: &Framebuffer, x: u32, y: u32) -> [u32; 4] {
-    let c = framebuffer.color(x, y);
-    [c.x.to_bits(), c.y.to_bits(), c.z.to_bits(), framebuffer.depth(x, y).to_bits()]
+/// The bits of every colour channel and the depth of every sample of pixel `(x, y)`.
+fn pixel_bits(framebuffer: &Framebuffer, x: u32, y: u32) -> Vec<[u32; 4]> {
+    let sample = |s| {
+        let c = framebuffer.sample_color(x, y, s);
+        [c.x.to_bits(), c.y.to_bits(), c.z.to_bits(), framebuffer.sample_depth(x, y, s).to_bits()]
+    };
+    (0..framebuffer.samples()).map(sample).collect()
 }
 
-/// Where two framebuffers of the same size differ in any bit of colour or depth: the number
-/// of differing pixels and a description of the first one, or `None` if they are identical.
+/// Where two framebuffers of the same size differ in any bit of colour or depth of any
+/// sample: the number of differing pixels and a description of the first one, or `None` if
+/// they are identical.
 pub fn bit_difference(a: &Framebuffer, b: &Framebuffer) -> Option<String> {
     assert_eq!((a.width(), a.height()), (b.width(), b.height()), "framebuffer sizes differ");
+    assert_eq!(a.samples(), b.samples(), "sample counts differ");
     let mut differing = (0..a.height()).flat_map(|y| (0..a.width()).map(move |x| (x, y))).filter(|&(x, y)| {
         let (pa, pb) = (pixel_bits(a, x, y), pixel_bits(b, x, y));
         pa != pb
