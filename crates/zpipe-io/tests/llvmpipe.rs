@@ -78,6 +78,9 @@ llvmpipe_scenes!(
     spot_painter_cull,
     painter_cyclic,
     fill_rule,
+    games101_msaa4,
+    shapes_msaa4,
+    painter_msaa4,
 );
 
 #[test]
@@ -89,6 +92,15 @@ fn the_built_in_default_scene_is_the_games101_file() {
     renderer.to_rgb8(&mut rgb);
     let (from_file, _) = render(&data_dir("llvmpipe").join("games101_default.toml"));
     assert!(rgb == from_file.rgb, "the embedded default scene differs from games101_default.toml");
+}
+
+/// Flat shading makes every colour the same float computation in both renderers, so 4× MSAA
+/// coverage, sample positions and resolve must agree to the byte.
+#[test]
+fn multisampled_flat_shapes_match_llvmpipe_exactly() {
+    let dir = data_dir("llvmpipe");
+    let (actual, _) = render(&dir.join("shapes_msaa4.toml"));
+    assert!(actual == read(&dir.join("shapes_msaa4.png")), "4x MSAA differs from llvmpipe");
 }
 
 #[test]

@@ -8,8 +8,8 @@ use std::sync::Arc;
 use common::{ClipTriangle, Rng, bit_difference, draw_tagged, render_tagged};
 use glam::{DVec3, Vec3, Vec4};
 use zpipe::{
-    CullMode, Encoding, Framebuffer, Frequency, Mesh, Object, Pipeline, RasterState, Rasterizer, Scene, SceneRenderer,
-    Transform, Visibility, shapes,
+    Antialias, CullMode, Encoding, Framebuffer, Frequency, Mesh, Object, Pipeline, RasterState, Rasterizer, Scene,
+    SceneRenderer, Transform, Visibility, shapes,
 };
 
 const THREAD_COUNTS: [usize; 3] = [1, 2, 7];
@@ -60,6 +60,15 @@ fn scenes() -> Vec<(&'static str, Scene)> {
             }),
         ),
         ("random pile, z-buffer", scene(pile.clone(), |_| {})),
+        ("random pile, z-buffer, 4× MSAA", scene(pile.clone(), |s| s.image.samples = 4)),
+        (
+            "sphere, painter, 8× SSAA",
+            scene(sphere_object(), |s| {
+                s.image.samples = 8;
+                s.render.visibility = Visibility::Painter;
+                s.render.antialias = Antialias::Ssaa;
+            }),
+        ),
         (
             "random pile and sphere, painter, flat",
             scene(pile, |s| {
