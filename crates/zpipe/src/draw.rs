@@ -26,7 +26,7 @@ pub use crate::pass::{Draw, Order, Pass, PassStats, SharedPositions, TriangleRef
 use crate::samples::Viewport;
 use crate::setup::{Interpolants, SetUp, Source, TriangleSetup, positive_order, setup_mesh_triangle, setup_polygon};
 use crate::shader::{ClipVertex, Shader, Varyings};
-use crate::state::{Clear, CullMode, DepthMode};
+use crate::state::{Antialias, Clear, CullMode, DepthMode};
 use crate::vertex::{Screen, Shaded, ShadedVertices};
 use crate::{fragment, raster, raster_ref, vertex};
 
@@ -236,7 +236,7 @@ impl<V: Varyings> Pipeline<V> {
                         }
                         return 0;
                     }
-                    prepare_tile::<S>(&mut tile, pass.clear);
+                    prepare_tile::<S>(&mut tile, pass.clear, pass.state.antialias);
                     let mut shaded = 0;
                     for (c, chunk) in chunks.iter().enumerate() {
                         let bin = chunk.bins.tile(index);
@@ -265,7 +265,7 @@ impl<V: Varyings> Pipeline<V> {
                 })
                 .sum(),
             Rasterizer::Reference => {
-                target.tiles_mut().for_each(|mut tile| prepare_tile::<S>(&mut tile, pass.clear));
+                target.tiles_mut().for_each(|mut tile| prepare_tile::<S>(&mut tile, pass.clear, pass.state.antialias));
                 let (mut shaded, image) = (0, target.rect());
                 for (c, chunk) in chunks.iter().enumerate() {
                     for (t, tri) in chunk.set_up.triangles.iter().enumerate() {
@@ -335,11 +335,16 @@ fn triangle_id(chunk: usize, index: usize) -> u32 {
 }
 
 /// A tile before its triangles: the clear, and no visibility from an earlier pass.
-fn prepare_tile<S: Shader>(tile: &mut Tile<'_>, clear: Option<Clear>) {
+fn prepare_tile<S: Shader>(tile: &mut Tile<'_>, clear: Option<Clear>, antialias: Antialias) {
     match clear {
         // Deferred shading writes every pixel's colour, so only depth needs clearing.
         Some(clear) if S::DISCARDS => tile.clear(clear),
         clear => tile.clear_visibility(clear.map(|c| c.depth)),
+    }
+    // Only multisampled deferred shading over a clear writes every sample of every pixel;
+    // otherwise samples that keep their colour, or get one of their own, need it stored.
+    if S::DISCARDS || antialias == Antialias::Ssaa || clear.is_none() {
+        tile.expand();
     }
 }
 

@@ -104,24 +104,55 @@ impl<'t, V: Varyings> Visible<'t, V> {
 struct Batch<V> {
     draw: u32,
     fragments: [Fragment<V>; LANES],
-    targets: [(usize, u32); LANES],
+    targets: [Target; LANES],
     len: usize,
+}
+
+/// Where a fragment's colour goes: the pixel's offset in the tile and the mask of its
+/// samples (in `u32`s, so that a target is as small as a `usize`).
+type Target = (u32, u32);
+
+impl<V: Varyings> Batch<V> {
+    /// Shades the queued fragments with `shader` and writes their colours; returns how many.
+    #[inline]
+    fn flush<S: Shader<Varyings = V>>(&mut self, shader: &S, colors: &mut Colors<'_>) -> u64 {
+        let mut shaded = [Vec3::ZERO; LANES];
+        shader.fragments(&self.fragments[..self.len], &mut shaded[..self.len]);
+        self.targets[..self.len].iter().zip(&shaded).for_each(|(&t, &c)| colors.write(t, c));
+        std::mem::take(&mut self.len) as u64
+    }
 }
 
 /// Where the colours of a tile's fragments go.
 struct Colors<'a> {
     color: &'a mut [Vec3],
+    /// Values per sample plane (0 when writing one plane).
     plane: usize,
+    /// The mask of all samples of a pixel (0 when writing one plane): a pixel whose samples
+    /// all get one colour is stored once and marked uniform.
+    all: u32,
+    uniform: &'a mut [bool],
 }
 
 impl Colors<'_> {
+    /// Colours that go to one sample plane.
+    fn single(color: &mut [Vec3]) -> Colors<'_> {
+        Colors { color, plane: 0, all: 0, uniform: &mut [] }
+    }
+
     /// Writes `c` to the samples in `mask` of the pixel at `offset`.
     #[inline]
-    fn write(&mut self, (offset, mask): (usize, u32), c: Vec3) {
-        if mask == 1 {
+    fn write(&mut self, (offset, mask): Target, c: Vec3) {
+        let offset = offset as usize;
+        if self.plane == 0 {
             self.color[offset] = c;
             return;
         }
+        if mask == self.all {
+            (self.color[offset], self.uniform[offset]) = (c, true);
+            return;
+        }
+        self.uniform[offset] = false;
         let mut mask = mask;
         while mask != 0 {
             self.color[mask.trailing_zeros() as usize * self.plane + offset] = c;
@@ -132,7 +163,8 @@ impl Colors<'_> {
 
 /// Deferred shading of one tile: every sample that shows a triangle gets the colour of that
 /// triangle's fragment there; every other sample gets `background`, or keeps its colour when
-/// there is none. `triangle` finds a triangle and its interpolants by visibility id and
+/// there is none. A multisampled tile shaded per sample (SSAA), or without a background,
+/// must be [`Tile::expand`]ed first. `triangle` finds a triangle and its interpolants by visibility id and
 /// `shader` a draw's shader. Returns the number of fragments shaded.
 pub fn shade_tile<'t, S: Shader + 't>(
     tile: &mut Tile<'_>,
@@ -170,7 +202,7 @@ where
     /// One sample plane, each sample shaded at its own position `offset` from the centre.
     fn samples(&mut self, plane: &mut Tile<'_>, offset: [i64; 2], background: Option<Vec3>) {
         let (rect, size) = (plane.rect, plane.size as usize);
-        let mut colors = Colors { color: plane.color, plane: 0 };
+        let mut colors = Colors::single(plane.color);
         for y in rect.y0..rect.y1 {
             for x in rect.x0..rect.x1 {
                 let i = (y - rect.y0) as usize * size + (x - rect.x0) as usize;
@@ -178,7 +210,7 @@ where
                     NO_TRIANGLE => background.into_iter().for_each(|b| colors.color[i] = b),
                     id => {
                         let at = [pixel_centre(i64::from(x)) + offset[0], pixel_centre(i64::from(y)) + offset[1]];
-                        self.push(id, at, (x, y), (i, 1), &mut colors);
+                        self.push(id, at, (x, y), (i as u32, 1), &mut colors);
                     }
                 }
             }
@@ -190,23 +222,34 @@ where
     /// samples show.
     fn pixels(&mut self, tile: &mut Tile<'_>, background: Option<Vec3>) {
         let (samples, plane, rect, size) = (tile.samples, tile.plane_len(), tile.rect, tile.size as usize);
-        let mut colors = Colors { color: tile.color, plane };
+        let all = (1u32 << samples) - 1;
+        let mut colors = Colors { color: tile.color, plane, all, uniform: tile.uniform };
+        let visibility = &*tile.visibility;
         let mut ids = [NO_TRIANGLE; MAX_SAMPLES];
         for y in rect.y0..rect.y1 {
             for x in rect.x0..rect.x1 {
                 let offset = (y - rect.y0) as usize * size + (x - rect.x0) as usize;
-                (0..samples).for_each(|s| ids[s] = tile.visibility[s * plane + offset]);
-                let mut todo = (1u32 << samples) - 1;
+                let mut shade = |id: u32, mask: u32| {
+                    if id != NO_TRIANGLE {
+                        let centre = [pixel_centre(i64::from(x)), pixel_centre(i64::from(y))];
+                        self.push(id, centre, (x, y), (offset as u32, mask), &mut colors);
+                    } else if let Some(background) = background {
+                        colors.write((offset as u32, mask), background);
+                    }
+                };
+                // Most pixels show one triangle (or none) in every sample.
+                let first = visibility[offset];
+                if (1..samples).all(|s| visibility[s * plane + offset] == first) {
+                    shade(first, all);
+                    continue;
+                }
+                (0..samples).for_each(|s| ids[s] = visibility[s * plane + offset]);
+                let mut todo = all;
                 while todo != 0 {
                     let id = ids[todo.trailing_zeros() as usize];
                     let mask = (0..samples).filter(|&s| ids[s] == id).fold(0, |m, s| m | 1 << s);
                     todo &= !mask;
-                    if id != NO_TRIANGLE {
-                        let centre = [pixel_centre(i64::from(x)), pixel_centre(i64::from(y))];
-                        self.push(id, centre, (x, y), (offset, mask), &mut colors);
-                    } else if let Some(background) = background {
-                        colors.write((offset, mask), background);
-                    }
+                    shade(id, mask);
                 }
             }
         }
@@ -215,8 +258,8 @@ where
 
     /// Queues the fragment of triangle `id` at sub-pixel point `at` of pixel `xy` for the
     /// samples `target`, shading the batch first when it is full or for another draw.
-    #[inline]
-    fn push(&mut self, id: u32, at: [i64; 2], xy: (u32, u32), target: (usize, u32), colors: &mut Colors<'_>) {
+    #[inline(always)]
+    fn push(&mut self, id: u32, at: [i64; 2], xy: (u32, u32), target: Target, colors: &mut Colors<'_>) {
         let v = match self.current {
             Some(v) if v.id == id => v,
             _ => *self.current.insert(Visible::new(id, (self.triangle)(id))),
@@ -224,24 +267,20 @@ where
         let e = v.edges.map(|edge| edge.at(at[0], at[1]));
         let fragment = fragment_at((v.tri, &v.attrs), e, xy);
         let draw = v.attrs.draw;
-        let full = self.batch.as_ref().is_some_and(|b| b.draw != draw || b.len == LANES);
-        if full {
-            self.flush(colors);
-        }
         let b =
             self.batch.get_or_insert(Batch { draw, fragments: [fragment; LANES], targets: [(0, 0); LANES], len: 0 });
-        b.draw = draw;
+        if b.draw != draw || b.len == LANES {
+            self.shaded += b.flush((self.shader)(b.draw), colors);
+            b.draw = draw;
+        }
         (b.fragments[b.len], b.targets[b.len]) = (fragment, target);
         b.len += 1;
     }
 
     /// Shades the queued fragments and writes their colours.
     fn flush(&mut self, colors: &mut Colors<'_>) {
-        let Some(b) = self.batch.as_mut().filter(|b| b.len > 0) else { return };
-        let mut shaded = [Vec3::ZERO; LANES];
-        (self.shader)(b.draw).fragments(&b.fragments[..b.len], &mut shaded[..b.len]);
-        b.targets[..b.len].iter().zip(&shaded).for_each(|(&t, &c)| colors.write(t, c));
-        self.shaded += b.len as u64;
-        b.len = 0;
+        if let Some(b) = self.batch.as_mut() {
+            self.shaded += b.flush((self.shader)(b.draw), colors);
+        }
     }
 }

@@ -10,7 +10,10 @@
 //! With several samples per pixel (multisampling), every pixel has a colour, depth and
 //! visibility per sample; a tile stores them as one plane of `tile_size²` values per sample,
 //! so each sample plane looks like a single-sampled tile to the rasterizer ([`Tile::plane`]).
-//! A pixel's colour is the mean of its samples' ([`crate::resolve`]).
+//! A pixel's colour is the mean of its samples' ([`crate::resolve`]). Most pixels show one
+//! triangle in all their samples, so their samples have one colour: such a pixel is marked
+//! *uniform* and only its first plane holds the colour ("colour compression", as GPUs do),
+//! which saves writing and reading the other planes. Every reader goes through the mark.
 //!
 //! Each tile of `tile_size × tile_size` pixels is one contiguous block of every buffer, so
 //! the raster stage hands every worker thread a disjoint `&mut` tile ([`Framebuffer::tiles_mut`])
@@ -71,6 +74,9 @@ pub struct Framebuffer {
     color: Vec<Vec3>,
     depth: Vec<f32>,
     visibility: Vec<u32>,
+    /// Per pixel, whether every sample has the first plane's colour (with one sample, one
+    /// unused mark per tile).
+    uniform: Vec<bool>,
     /// Per tile, a clear that its pixels do not show yet.
     pending: Vec<Option<Clear>>,
 }
@@ -80,8 +86,9 @@ pub struct Framebuffer {
 pub enum TileColors<'a> {
     /// Every pixel has this colour (a pending clear).
     Uniform(Vec3),
-    /// `size²` colours per sample, row-major inside the tile, plane after plane.
-    Stored(&'a [Vec3]),
+    /// `size²` colours per sample, row-major inside the tile, plane after plane, and per
+    /// pixel whether all its samples have the first plane's colour (with one sample, unused).
+    Stored(&'a [Vec3], &'a [bool]),
 }
 
 /// One pixel, borrowed for writing.
@@ -112,6 +119,9 @@ pub struct Tile<'a> {
     pub depth: &'a mut [f32],
     /// Visibility, laid out as the colour.
     pub visibility: &'a mut [u32],
+    /// Per pixel (with several samples), whether its samples all have the colour in the
+    /// first plane, the other planes being stale; with one sample, one unused mark.
+    pub uniform: &'a mut [bool],
     /// A clear that the pixels do not show yet.
     pending: &'a mut Option<Clear>,
 }
@@ -139,7 +149,8 @@ impl Tile<'_> {
         PixelMut { color: &mut self.color[i], depth: &mut self.depth[i], visibility: &mut self.visibility[i] }
     }
 
-    /// Sample plane `s` of the tile, as a single-sampled tile.
+    /// Sample plane `s` of the tile, as a single-sampled tile. Writing its colours needs the
+    /// tile [`Tile::expand`]ed first.
     #[inline]
     pub fn plane(&mut self, s: usize) -> Tile<'_> {
         debug_assert!(s < self.samples);
@@ -152,7 +163,19 @@ impl Tile<'_> {
             color: &mut self.color[plane.clone()],
             depth: &mut self.depth[plane.clone()],
             visibility: &mut self.visibility[plane],
+            uniform: &mut [],
             pending: self.pending,
+        }
+    }
+
+    /// Writes the colour of every uniform pixel into all its samples and drops the marks, so
+    /// that each plane holds its samples' colours.
+    pub fn expand(&mut self) {
+        let plane = self.plane_len();
+        for (pixel, uniform) in self.uniform.iter_mut().enumerate().filter(|(_, u)| **u) {
+            let color = self.color[pixel];
+            (1..self.samples).for_each(|s| self.color[s * plane + pixel] = color);
+            *uniform = false;
         }
     }
 
@@ -160,6 +183,7 @@ impl Tile<'_> {
     pub fn clear(&mut self, clear: Clear) {
         *self.pending = None;
         self.color.fill(clear.color);
+        self.uniform.fill(false);
         self.clear_visibility(Some(clear.depth));
     }
 
@@ -176,6 +200,7 @@ impl Tile<'_> {
         match (self.pending.take(), depth) {
             (Some(pending), None) => {
                 self.color.fill(pending.color);
+                self.uniform.fill(false);
                 self.depth.fill(pending.depth);
             }
             (_, Some(depth)) => self.depth.fill(depth),
@@ -233,6 +258,7 @@ impl Framebuffer {
             color: vec![Clear::BLACK.color; len],
             depth: vec![Clear::BLACK.depth; len],
             visibility: vec![NO_TRIANGLE; len],
+            uniform: vec![false; (tiles_x * tiles_y) as usize * marks_per_tile(tile_size, pattern)],
             pending: vec![None; (tiles_x * tiles_y) as usize],
         })
     }
@@ -300,21 +326,25 @@ impl Framebuffer {
         let (size, tiles_x, samples) = (self.tile_size, self.tiles_x, self.samples());
         let image = self.rect();
         let block = self.tile_len();
+        let marks = self.marks_per_tile();
         let planes = self.color.par_chunks_mut(block).zip(self.depth.par_chunks_mut(block));
         let planes = planes.zip(self.visibility.par_chunks_mut(block)).zip(self.pending.par_iter_mut());
-        planes.enumerate().map(move |(index, (((color, depth), visibility), pending))| {
-            let rect = tile_rect(index, size, tiles_x, image);
-            Tile { index, rect, size, samples, color, depth, visibility, pending }
-        })
+        planes.zip(self.uniform.par_chunks_mut(marks)).enumerate().map(
+            move |(index, ((((color, depth), visibility), pending), uniform))| {
+                let rect = tile_rect(index, size, tiles_x, image);
+                Tile { index, rect, size, samples, color, depth, visibility, uniform, pending }
+            },
+        )
     }
 
     /// The colours of tile `index` and the pixels of the image it holds.
     #[must_use]
     pub fn tile_colors(&self, index: usize) -> (PixelRect, TileColors<'_>) {
         let block = self.tile_len();
+        let marks = self.marks_per_tile();
         let colors = match self.pending[index] {
             Some(clear) => TileColors::Uniform(clear.color),
-            None => TileColors::Stored(&self.color[index * block..][..block]),
+            None => TileColors::Stored(&self.color[index * block..][..block], &self.uniform[index * marks..][..marks]),
         };
         (tile_rect(index, self.tile_size, self.tiles_x, self.rect()), colors)
     }
@@ -328,13 +358,25 @@ impl Framebuffer {
         mean((0..self.samples()).map(|s| self.sample_color(x, y, s)))
     }
 
+    /// Whether every sample of pixel `(x, y)` is stored in the first plane.
+    fn is_uniform(&self, x: u32, y: u32) -> bool {
+        let (tile, i) = self.offset(x, y, 0);
+        let pixel = i - tile * self.tile_len();
+        self.samples() > 1 && self.pending[tile].is_none() && self.uniform[tile * self.marks_per_tile() + pixel]
+    }
+
+    /// Uniform marks per tile.
+    fn marks_per_tile(&self) -> usize {
+        marks_per_tile(self.tile_size, self.pattern)
+    }
+
     /// The colour of sample `s` of pixel `(x, y)`.
     ///
     /// # Panics
     /// If the pixel is outside the image or the sample does not exist.
     #[must_use]
     pub fn sample_color(&self, x: u32, y: u32, s: usize) -> Vec3 {
-        let (tile, i) = self.offset(x, y, s);
+        let (tile, i) = self.offset(x, y, if self.is_uniform(x, y) { 0 } else { s });
         self.pending[tile].map_or(self.color[i], |clear| clear.color)
     }
 
@@ -358,7 +400,7 @@ impl Framebuffer {
     }
 
     /// Sample `s` of pixel `(x, y)` for writing (the reference rasterizer's access), in a
-    /// tile without a pending clear.
+    /// tile without a pending clear, that is expanded if its colours are written.
     pub(crate) fn sample_mut(&mut self, x: u32, y: u32, s: usize) -> PixelMut<'_> {
         let (tile, i) = self.offset(x, y, s);
         debug_assert!(self.pending[tile].is_none(), "drawing into a tile with a pending clear");
@@ -374,6 +416,11 @@ impl Framebuffer {
         let plane = (size * size) as usize;
         (tile, tile * self.tile_len() + s * plane + ((y % size) * size + x % size) as usize)
     }
+}
+
+/// Uniform marks per tile: one per pixel when multisampled, else one unused.
+fn marks_per_tile(tile_size: u32, pattern: SamplePattern) -> usize {
+    if pattern.count() > 1 { (tile_size * tile_size) as usize } else { 1 }
 }
 
 /// The pixels of `image` that tile `index` holds.

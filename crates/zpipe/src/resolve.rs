@@ -57,13 +57,19 @@ pub fn encode(color: Vec3, encoding: Encoding) -> [u8; 3] {
     [channel(color.x), channel(color.y), channel(color.z)]
 }
 
-/// The mean of a pixel's sample colours: summed in sample order, then scaled.
+/// The mean of a pixel's sample colours: summed in sample order, then scaled — or exactly
+/// their colour when all are the same (which the sum may miss by rounding), so that a
+/// uniform pixel resolves alike whether its samples are stored once or each.
 #[inline]
 #[must_use]
-pub fn mean(samples: impl ExactSizeIterator<Item = Vec3>) -> Vec3 {
+pub fn mean(mut samples: impl ExactSizeIterator<Item = Vec3> + Clone) -> Vec3 {
     let n = samples.len();
-    let sum = samples.fold(Vec3::ZERO, |sum, c| sum + c);
-    if n == 1 { sum } else { sum * (1.0 / n as f32) }
+    let first = samples.clone().next().unwrap_or(Vec3::ZERO);
+    if samples.clone().all(|c| c == first) {
+        return first;
+    }
+    let sum = samples.by_ref().fold(Vec3::ZERO, |sum, c| sum + c);
+    sum * (1.0 / n as f32)
 }
 
 /// The whole image as row-major RGB8 (row 0 at the top), into `out` (allocation reused).
@@ -85,18 +91,22 @@ pub fn to_rgb8(framebuffer: &Framebuffer, encoding: Encoding, out: &mut Vec<u8>)
                     let rgb = encode(color, encoding);
                     dst_rows.for_each(|r| rows[r].chunks_exact_mut(3).for_each(|px| px.copy_from_slice(&rgb)));
                 }
-                TileColors::Stored(colors) if samples == 1 => {
+                TileColors::Stored(colors, _) if samples == 1 => {
                     for (r, src) in dst_rows.zip(colors.chunks_exact(size)) {
                         for (px, &c) in rows[r].chunks_exact_mut(3).zip(&src[..w]) {
                             px.copy_from_slice(&encode(c, encoding));
                         }
                     }
                 }
-                TileColors::Stored(colors) => {
+                TileColors::Stored(colors, uniform) => {
                     for (ty, r) in dst_rows.enumerate() {
                         for (tx, px) in rows[r].chunks_exact_mut(3).enumerate() {
                             let pixel = ty * size + tx;
-                            let c = mean((0..samples).map(|s| colors[s * plane + pixel]));
+                            let c = if uniform[pixel] {
+                                colors[pixel]
+                            } else {
+                                mean((0..samples).map(|s| colors[s * plane + pixel]))
+                            };
                             px.copy_from_slice(&encode(c, encoding));
                         }
                     }

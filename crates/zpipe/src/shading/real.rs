@@ -256,6 +256,7 @@ impl From<V3<f32>> for glam::Vec3 {
 
 impl V3<f32x8> {
     /// Eight vectors into one of eight lanes (missing ones are zero).
+    #[inline]
     #[must_use]
     pub fn gather(v: &[glam::Vec3]) -> Self {
         let lane = |f: fn(&glam::Vec3) -> f32| {
@@ -267,6 +268,7 @@ impl V3<f32x8> {
     }
 
     /// Lane `i` as a vector.
+    #[inline]
     #[must_use]
     pub fn lane(&self, i: usize) -> glam::Vec3 {
         glam::Vec3::new(self.x.as_array()[i], self.y.as_array()[i], self.z.as_array()[i])
