@@ -20,6 +20,9 @@ pub const FRAMEBUFFER_BYTES_PER_PIXEL: u64 = (size_of::<Vec3>() + size_of::<f32>
 /// Bytes per pixel of the 8-bit RGB output.
 pub const OUTPUT_BYTES_PER_PIXEL: u64 = 3;
 
+/// Bytes per pixel of a multisampled framebuffer's uniform marks.
+pub const UNIFORM_MARK_BYTES_PER_PIXEL: u64 = size_of::<bool>() as u64;
+
 /// Bytes a shaded, stored vertex takes at most (clip position, varyings, screen vertex).
 const SHADED_VERTEX_BYTES: u64 = (16 + 2 * size_of::<Vec3>() + size_of::<ScreenVertex>()) as u64;
 
@@ -62,8 +65,10 @@ impl MemoryEstimate {
     /// The estimate for `scene`.
     #[must_use]
     pub fn of(scene: &Scene) -> Self {
-        let pixels = u64::from(scene.image.width) * u64::from(scene.image.height) * u64::from(scene.image.samples);
-        let image = pixels * (FRAMEBUFFER_BYTES_PER_PIXEL + OUTPUT_BYTES_PER_PIXEL);
+        let (pixels, samples) =
+            (u64::from(scene.image.width) * u64::from(scene.image.height), u64::from(scene.image.samples));
+        let marks = if samples > 1 { UNIFORM_MARK_BYTES_PER_PIXEL } else { 0 };
+        let image = pixels * (samples * FRAMEBUFFER_BYTES_PER_PIXEL + OUTPUT_BYTES_PER_PIXEL + marks);
         let flat = scene.render.frequency == Frequency::Flat;
         // At worst three vertices per triangle (face normals, flat shading), each stored.
         let vertex = if flat { size_of::<FlatVertex>() } else { size_of::<Vertex>() } as u64;
@@ -93,5 +98,12 @@ mod tests {
         (scene.image.width, scene.image.height) = (1920, 1080);
         assert_eq!(MemoryEstimate::of(&scene).image, 1920 * 1080 * 23);
         assert!(MemoryEstimate::of(&scene).geometry > 0);
+    }
+
+    #[test]
+    fn samples_multiply_the_framebuffer_but_not_the_output() {
+        let mut scene = Scene::new(vec![Object::new(Arc::new(shapes::cube()))]);
+        (scene.image.width, scene.image.height, scene.image.samples) = (3840, 2160, 4);
+        assert_eq!(MemoryEstimate::of(&scene).image, 3840 * 2160 * (4 * 20 + 3 + 1));
     }
 }
