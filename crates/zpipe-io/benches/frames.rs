@@ -1,4 +1,5 @@
-//! Full frames (clear + every stage) of the benchmark scenes, at the machine's thread count.
+//! Full frames (clear + every stage) of the benchmark scenes, at the machine's thread count;
+//! the default scene also with 4× MSAA, 4× SSAA and 16× MSAA.
 //!
 //! `cargo bench -p zpipe-io --bench frames`. The bunny and Igea are research-use meshes kept
 //! outside the repository (`../shared/models`); their scenes are skipped, with a note, when
@@ -7,7 +8,7 @@
 use std::path::{Path, PathBuf};
 
 use criterion::{BenchmarkId, Criterion, Throughput, criterion_group, criterion_main};
-use zpipe::{Scene, SceneRenderer};
+use zpipe::{Antialias, Scene, SceneRenderer};
 use zpipe_io::load_scene;
 
 /// The bench scene files, relative to the repository root.
@@ -29,6 +30,11 @@ fn bench_scene(c: &mut Criterion, name: &str, scene: &Scene) {
 fn frames(c: &mut Criterion) {
     let mut default = zpipe_io::default_scene();
     bench_scene(c, "games101_700", &default);
+    for (samples, antialias) in [(4, Antialias::Msaa), (4, Antialias::Ssaa), (16, Antialias::Msaa)] {
+        let mut scene = default.clone();
+        (scene.image.samples, scene.render.antialias) = (samples, antialias);
+        bench_scene(c, &format!("games101_700_{}{samples}", antialias.name()), &scene);
+    }
     (default.image.width, default.image.height) = (1920, 1080);
     bench_scene(c, "games101_1080p", &default);
     for name in SCENES {
