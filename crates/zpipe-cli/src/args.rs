@@ -23,6 +23,36 @@ pub struct Cli {
 pub enum Command {
     /// Render a scene file or a mesh to a PNG.
     Render(RenderArgs),
+    /// Show a scene file or a mesh in a window (X11), moved with the mouse and keyboard.
+    View(ViewArgs),
+}
+
+/// `zpipe view`.
+#[derive(Debug, Args)]
+pub struct ViewArgs {
+    /// A scene file (.toml), a mesh (.obj, or builtin:cube|sphere|plane|spot), or nothing for
+    /// the built-in default scene, as for `zpipe render`.
+    pub input: Option<PathBuf>,
+
+    /// Initial window width (default: the scene's image width).
+    #[arg(long, value_parser = clap::value_parser!(u32).range(1..=i64::from(MAX_IMAGE_SIZE)))]
+    pub width: Option<u32>,
+
+    /// Initial window height (default: the scene's image height).
+    #[arg(long, value_parser = clap::value_parser!(u32).range(1..=i64::from(MAX_IMAGE_SIZE)))]
+    pub height: Option<u32>,
+
+    /// Where S writes the screenshot PNG (overwritten by each press).
+    #[arg(long, default_value = "zpipe-view.png")]
+    pub screenshot: PathBuf,
+
+    /// Where P writes the scene file of the current view (overwritten by each press).
+    #[arg(long, default_value = "zpipe-view.toml")]
+    pub save_scene: PathBuf,
+
+    /// Refuse a mesh file whose estimated memory is above this (as for `zpipe render`).
+    #[arg(long, default_value = DEFAULT_MEMORY_LIMIT, value_parser = memory_size)]
+    pub memory_limit: u64,
 }
 
 /// `zpipe render`.

@@ -17,15 +17,24 @@ const FIT_RADIUS: f64 = 3.0;
 /// The scene the arguments describe, with the flags' overrides applied; a mesh file that
 /// alone would exceed `--memory-limit` is refused before it is loaded.
 pub fn scene(args: &RenderArgs) -> Result<Scene, Error> {
-    let mut scene = match &args.input {
-        None => default_scene(),
-        Some(path) if path.extension().is_some_and(|e| e.eq_ignore_ascii_case("toml")) => {
-            load_scene_within(path, args.memory_limit)?
-        }
-        Some(mesh) => fitted_mesh_scene(mesh, args.memory_limit)?,
-    };
+    let mut scene = load(args.input.as_deref(), args.memory_limit)?;
     apply_overrides(&mut scene, args);
     Ok(scene)
+}
+
+/// The scene a command line input names: the default scene, a scene file, or a mesh fitted
+/// to the default camera.
+pub fn load(input: Option<&Path>, memory_limit: u64) -> Result<Scene, Error> {
+    match input {
+        None => Ok(default_scene()),
+        Some(path) if is_scene_file(path) => load_scene_within(path, memory_limit),
+        Some(mesh) => fitted_mesh_scene(mesh, memory_limit),
+    }
+}
+
+/// Whether an input is read as a scene file (by its `.toml` extension).
+pub fn is_scene_file(path: &Path) -> bool {
+    path.extension().is_some_and(|e| e.eq_ignore_ascii_case("toml"))
 }
 
 /// The default camera, lights and material, looking at `mesh` centred and scaled to fit.

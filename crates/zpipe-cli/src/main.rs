@@ -6,6 +6,7 @@ mod args;
 mod input;
 mod render;
 mod report;
+mod view;
 
 use std::process::ExitCode;
 
@@ -15,11 +16,12 @@ use crate::args::{Cli, Command, RenderArgs};
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
-    let args = match cli.command {
-        Some(Command::Render(args)) => args,
-        None => RenderArgs::default_render(),
+    let result = match cli.command {
+        Some(Command::Render(args)) => render::run(&args),
+        Some(Command::View(args)) => view::run(&args),
+        None => render::run(&RenderArgs::default_render()),
     };
-    match render::run(&args) {
+    match result {
         Ok(()) => ExitCode::SUCCESS,
         Err(message) => {
             eprintln!("zpipe: error: {message}");
@@ -33,7 +35,7 @@ impl RenderArgs {
     fn default_render() -> Self {
         match Cli::parse_from(["zpipe", "render"]).command {
             Some(Command::Render(args)) => args,
-            None => unreachable!("the arguments name the render command"),
+            _ => unreachable!("the arguments name the render command"),
         }
     }
 }

@@ -1,0 +1,181 @@
+//! The rendering modes the keyboard switches, and what each key does.
+
+use minifb::Key;
+use zpipe::{CullMode, Frequency, RenderSettings, ShaderKind, Visibility};
+
+/// Degrees one press of A or D turns the model about the vertical axis (GAMES101's step).
+pub const SPIN_STEP_DEGREES: f64 = 10.0;
+
+/// The render settings the viewer's keys switch.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Modes {
+    /// Surface shader.
+    pub shader: ShaderKind,
+    /// Shading frequency.
+    pub frequency: Frequency,
+    /// Hidden-surface removal.
+    pub visibility: Visibility,
+    /// Face culling.
+    pub cull: CullMode,
+}
+
+impl Modes {
+    /// The modes a scene starts with.
+    #[must_use]
+    pub fn of(render: &RenderSettings) -> Self {
+        Self { shader: render.shader, frequency: render.frequency, visibility: render.visibility, cull: render.cull }
+    }
+
+    /// `render` with these modes.
+    #[must_use]
+    pub fn apply_to(self, render: RenderSettings) -> RenderSettings {
+        RenderSettings {
+            shader: self.shader,
+            frequency: self.frequency,
+            visibility: self.visibility,
+            cull: self.cull,
+            ..render
+        }
+    }
+
+    /// The modes after `action`; actions that are not mode switches leave them as they are.
+    #[must_use]
+    pub fn after(self, action: Action) -> Self {
+        match action {
+            Action::Shader(shader) => Self { shader, ..self },
+            Action::NextFrequency => Self { frequency: next(Frequency::NAMES, self.frequency), ..self },
+            Action::NextVisibility => Self { visibility: next(Visibility::NAMES, self.visibility), ..self },
+            Action::NextCull => Self { cull: next(CullMode::NAMES, self.cull), ..self },
+            _ => self,
+        }
+    }
+
+    /// The modes by name, for the status line.
+    #[must_use]
+    pub fn describe(self) -> String {
+        format!("{} {} {} cull:{}", self.shader.name(), self.frequency.name(), self.visibility.name(), self.cull.name())
+    }
+}
+
+/// What a key press asks for.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Action {
+    /// Switch to this shader.
+    Shader(ShaderKind),
+    /// The next shading frequency (flat → gouraud → phong → flat).
+    NextFrequency,
+    /// The next visibility mode (z-buffer ↔ painter).
+    NextVisibility,
+    /// The next culling mode (none → back → front → none).
+    NextCull,
+    /// Turn the model counter-clockwise about the vertical axis (seen from above).
+    SpinLeft,
+    /// Turn the model clockwise about the vertical axis.
+    SpinRight,
+    /// Back to the scene's camera and the model unturned.
+    Reset,
+    /// Write the current view as a PNG.
+    Screenshot,
+    /// Write the current view as a scene file (and print its camera).
+    SaveScene,
+    /// Close the viewer.
+    Quit,
+}
+
+/// The number keys that pick shaders, in the order of [`ShaderKind::NAMES`].
+const SHADER_KEYS: [Key; 9] =
+    [Key::Key1, Key::Key2, Key::Key3, Key::Key4, Key::Key5, Key::Key6, Key::Key7, Key::Key8, Key::Key9];
+
+/// The action bound to `key`, if any.
+#[must_use]
+pub fn action(key: Key) -> Option<Action> {
+    if let Some(i) = SHADER_KEYS.iter().position(|&k| k == key) {
+        return ShaderKind::NAMES.get(i).map(|&(_, shader)| Action::Shader(shader));
+    }
+    Some(match key {
+        Key::F => Action::NextFrequency,
+        Key::V => Action::NextVisibility,
+        Key::C => Action::NextCull,
+        Key::A => Action::SpinLeft,
+        Key::D => Action::SpinRight,
+        Key::R => Action::Reset,
+        Key::S => Action::Screenshot,
+        Key::P => Action::SaveScene,
+        Key::Escape | Key::Q => Action::Quit,
+        _ => return None,
+    })
+}
+
+/// The keys, one line, for the terminal when the viewer starts.
+#[must_use]
+pub fn help() -> String {
+    let shaders: Vec<String> =
+        ShaderKind::NAMES.iter().enumerate().map(|(i, (name, _))| format!("{} {name}", i + 1)).collect();
+    format!(
+        "keys: {}, F frequency, V visibility, C culling, A/D turn model, R reset, S screenshot, P save scene, \
+         Q/Esc quit; mouse: left drag orbit, right drag pan, wheel zoom",
+        shaders.join(", ")
+    )
+}
+
+/// The value after `current` in `table`, wrapping around.
+fn next<T: Copy + PartialEq>(table: &[(&str, T)], current: T) -> T {
+    let i = table.iter().position(|&(_, v)| v == current).unwrap_or(0);
+    table[(i + 1) % table.len()].1
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn number_keys_pick_the_shaders_in_table_order() {
+        for (i, &(_, shader)) in ShaderKind::NAMES.iter().enumerate() {
+            assert_eq!(action(SHADER_KEYS[i]), Some(Action::Shader(shader)));
+        }
+        assert_eq!(action(SHADER_KEYS[ShaderKind::NAMES.len()]), None, "a number past the table does nothing");
+        assert_eq!(action(Key::X), None);
+    }
+
+    #[test]
+    fn cycling_visits_every_value_and_wraps() {
+        let mut modes = Modes::of(&RenderSettings::default());
+        let mut seen = vec![modes.frequency];
+        for _ in 0..Frequency::NAMES.len() {
+            modes = modes.after(action(Key::F).expect("F is bound"));
+            seen.push(modes.frequency);
+        }
+        assert_eq!(seen, [Frequency::Phong, Frequency::Flat, Frequency::Gouraud, Frequency::Phong]);
+        let culled = modes.after(Action::NextCull).after(Action::NextCull);
+        assert_eq!(culled.cull, CullMode::Front);
+        assert_eq!(modes.after(Action::NextVisibility).visibility, Visibility::Painter);
+        assert_eq!(modes.after(Action::SpinLeft), modes, "not a mode switch");
+    }
+
+    #[test]
+    fn the_other_keys() {
+        let bound = [
+            (Key::A, Action::SpinLeft),
+            (Key::D, Action::SpinRight),
+            (Key::R, Action::Reset),
+            (Key::S, Action::Screenshot),
+            (Key::P, Action::SaveScene),
+            (Key::Escape, Action::Quit),
+        ];
+        for (key, expected) in bound {
+            assert_eq!(action(key), Some(expected), "{key:?}");
+        }
+    }
+
+    #[test]
+    fn modes_round_trip_through_render_settings() {
+        let modes = Modes {
+            shader: ShaderKind::Depth,
+            frequency: Frequency::Flat,
+            visibility: Visibility::Painter,
+            cull: CullMode::Back,
+        };
+        assert_eq!(Modes::of(&modes.apply_to(RenderSettings::default())), modes);
+        assert_eq!(modes.describe(), "depth flat painter cull:back");
+    }
+}
