@@ -16,6 +16,9 @@ use crate::{Error, orbit, overlay, save, state::ViewState};
 pub const TITLE: &str = "zpipe view";
 /// Input is polled and the window redrawn at most this often.
 const TARGET_FPS: usize = 60;
+/// What minifb's scroll value grows by per wheel notch: on X11 it adds 1 for the button
+/// press of the notch and 1 for its release.
+const SCROLL_PER_NOTCH: f32 = 2.0;
 /// The largest initial window side; a larger scene image is shown scaled down to it.
 const MAX_WINDOW_SIDE: u32 = 1280;
 
@@ -56,6 +59,15 @@ pub fn run(scene: Scene, meshes: Vec<String>, options: &Options) -> Result<(), E
     let mut screen = Vec::new();
     let mut mouse = None;
     while window.is_open() {
+        // Size and mouse first, so that a key (S, P) sees everything that came before it.
+        mouse = viewer.follow_mouse(&window, mouse);
+        if let Some((_, notches)) = window.get_scroll_wheel() {
+            viewer.state.camera = orbit::zoom(&viewer.state.camera, f64::from(notches / SCROLL_PER_NOTCH));
+        }
+        let (w, h) = window.get_size();
+        if let (Ok(w @ 1..), Ok(h @ 1..)) = (u32::try_from(w), u32::try_from(h)) {
+            (viewer.state.width, viewer.state.height) = (w, h);
+        }
         let pressed: Vec<Key> = keys.borrow_mut().drain(..).collect();
         for action in pressed.into_iter().filter_map(modes::action) {
             match action {
@@ -65,14 +77,6 @@ pub fn run(scene: Scene, meshes: Vec<String>, options: &Options) -> Result<(), E
                 }
                 other => viewer.act(other),
             }
-        }
-        mouse = viewer.follow_mouse(&window, mouse);
-        if let Some((_, notches)) = window.get_scroll_wheel() {
-            viewer.state.camera = orbit::zoom(&viewer.state.camera, f64::from(notches));
-        }
-        let (w, h) = window.get_size();
-        if let (Ok(w @ 1..), Ok(h @ 1..)) = (u32::try_from(w), u32::try_from(h)) {
-            (viewer.state.width, viewer.state.height) = (w, h);
         }
         if sent != Some(viewer.state) && worker.send(Request::Draw(viewer.state)) {
             sent = Some(viewer.state);
