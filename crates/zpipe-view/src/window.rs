@@ -57,6 +57,7 @@ pub fn run(scene: Scene, meshes: Vec<String>, options: &Options) -> Result<(), E
     let mut sent = None;
     let mut shown: Option<Frame> = None;
     let mut screen = Vec::new();
+    let mut shown_line = String::new();
     let mut mouse = None;
     while window.is_open() {
         // Size and mouse first, so that a key (S, P) sees everything that came before it.
@@ -94,9 +95,11 @@ pub fn run(scene: Scene, meshes: Vec<String>, options: &Options) -> Result<(), E
             continue;
         };
         let (fw, fh) = (frame.state.width as usize, frame.state.height as usize);
-        if changed {
+        let line = status(frame, &viewer.state);
+        if changed || line != shown_line {
             screen.clone_from(&frame.pixels);
-            overlay::draw(&mut screen, fw, &status(frame, &viewer.state));
+            overlay::draw(&mut screen, fw, &line);
+            shown_line = line;
         }
         if let Err(e) = window.update_with_buffer(&screen, fw, fh) {
             eprintln!("zpipe: error: showing a frame: {e}");
