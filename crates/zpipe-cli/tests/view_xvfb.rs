@@ -2,7 +2,8 @@
 //! xdotool (keys, a drag, the wheel, a resize), and check that
 //! - the S screenshot has exactly the pixels `zpipe render` gives for the P scene file,
 //! - the window, as the X server holds it (xwd), shows those pixels under the status line,
-//! - the inputs did what they should (A/D turn the model 10° a press, the wheel zooms).
+//! - the inputs did what they should (A/D turn the model 10° a press, the wheel zooms, a
+//!   drag orbits, the mode keys switch modes, a resize resizes the render).
 //!
 //! Needs `Xvfb`, `xdotool` and `xwd` (Debian: xvfb, xdotool, x11-apps). Without them the
 //! test prints a note and passes, unless `ZPIPE_REQUIRE_XVFB=1` (set by `.ci/run`), when it
@@ -85,18 +86,27 @@ fn the_viewer_shows_and_saves_what_render_draws() {
     render(&saved, &rendered);
     let screenshot = read(&shot);
     assert_eq!((screenshot.0, screenshot.1), (160, 120));
+    assert_drawn(&screenshot);
     assert!(screenshot == read(&rendered), "S and `zpipe render` of the P scene differ");
     assert_screen_shows(&display, &window, &screenshot);
 
     // A resized window renders at its new size.
     xdotool(d, &["windowsize", &window, "200", "150"]);
     poll(PATIENCE, "the window to take its new size", || display.window_size(&window) == (200, 150));
-    xdotool(d, &["mousemove", "--window", &window, "100", "75", "key", "s", "p"]);
+    // And the mode keys: 2 normal shader, F phong → flat, C no culling → back, V painter.
+    xdotool(d, &["mousemove", "--window", &window, "100", "75", "key", "2", "f", "c", "v", "s", "p"]);
     viewer.wait_for_line("wrote", &shot, 2, PATIENCE);
     viewer.wait_for_line("wrote", &saved, 2, PATIENCE);
+    let scene: toml::Table = std::fs::read_to_string(&saved).unwrap().parse().unwrap();
+    let modes: Vec<&str> = ["shader", "frequency", "cull", "visibility"]
+        .iter()
+        .map(|key| scene["render"][*key].as_str().unwrap())
+        .collect();
+    assert_eq!(modes, ["normal", "flat", "back", "painter"]);
     let screenshot = read(&shot);
     assert_eq!((screenshot.0, screenshot.1), (200, 150));
     render(&saved, &rendered);
+    assert_drawn(&screenshot);
     assert!(screenshot == read(&rendered), "after resizing, S and `zpipe render` differ");
     assert_screen_shows(&display, &window, &screenshot);
 
@@ -117,6 +127,16 @@ type Image = (u32, u32, Vec<u8>);
 
 fn read(png: &Path) -> Image {
     zpipe_io::image::read_png(png).expect("a PNG")
+}
+
+/// The least share of the image the two objects cover from any of the test's views.
+const MIN_COVERED: f64 = 0.05;
+
+/// Checks that the image shows the objects, not only the black background.
+fn assert_drawn((width, height, rgb): &Image) {
+    let covered = rgb.chunks(3).filter(|p| *p != [0, 0, 0]).count();
+    let share = covered as f64 / f64::from(width * height);
+    assert!(share > MIN_COVERED, "only {covered} pixels drawn");
 }
 
 /// Waits until the window's pixels below the status line are the screenshot's.

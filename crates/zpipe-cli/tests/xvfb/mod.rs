@@ -1,7 +1,7 @@
 //! Running programs under Xvfb for the viewer's test: the server on a free display, the
 //! viewer, xdotool and xwd, each process killed when its guard is dropped.
 
-use std::io::{BufRead, BufReader};
+use std::io::{BufRead, BufReader, Write};
 use std::path::{Path, PathBuf};
 use std::process::{Child, Command, Stdio};
 use std::time::{Duration, Instant};
@@ -28,7 +28,8 @@ impl Display {
                 std::env::var("ZPIPE_REQUIRE_XVFB").as_deref() != Ok("1"),
                 "ZPIPE_REQUIRE_XVFB=1 but this test {note}"
             );
-            eprintln!("SKIPPED the Xvfb test of `zpipe view`: it {note}");
+            // Straight to stderr: the test harness would swallow `eprintln!` of a passing test.
+            let _ = writeln!(std::io::stderr(), "SKIPPED the Xvfb test of `zpipe view`: it {note}");
             return None;
         }
         // -displayfd: the server picks a free display and writes its number to stdout.
