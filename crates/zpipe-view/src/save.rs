@@ -6,7 +6,7 @@ use std::path::Path;
 
 use glam::{DVec3, Vec3};
 use toml::{Table, Value};
-use zpipe::{Camera, Scene};
+use zpipe::{Camera, RenderSettings, Scene};
 
 /// The first line of a written scene file.
 const HEADER: &str = "# Written by `zpipe view` (P). Render it with `zpipe render THIS.toml`.\n";
@@ -71,11 +71,21 @@ pub fn scene_toml(scene: &Scene, meshes: &[String]) -> String {
     format!("{HEADER}{doc}")
 }
 
-/// The `[camera]` table alone, for printing.
+/// The `[camera]` table and the modes of `[render]`, for printing: a snippet to paste into
+/// a scene file.
 #[must_use]
-pub fn camera_toml(camera: &Camera) -> String {
+pub fn view_snippet(camera: &Camera, render: &RenderSettings) -> String {
     let mut doc = Table::new();
     doc.insert("camera".into(), self::camera(camera));
+    doc.insert(
+        "render".into(),
+        table([
+            ("shader", name(render.shader.name())),
+            ("frequency", name(render.frequency.name())),
+            ("visibility", name(render.visibility.name())),
+            ("cull", name(render.cull.name())),
+        ]),
+    );
     doc.to_string()
 }
 
@@ -188,11 +198,16 @@ mod tests {
     }
 
     #[test]
-    fn the_camera_snippet_is_a_camera_table() {
-        let text = camera_toml(&Camera::default());
-        let doc: Table = text.parse().unwrap();
-        assert_eq!(doc["camera"]["eye"], Value::Array(vec![Value::Float(0.0), Value::Float(0.0), Value::Float(10.0)]));
-        assert_eq!(doc["camera"]["fov_y"], Value::Float(45.0));
+    fn the_snippet_parses_as_a_scene_with_that_camera_and_those_modes() {
+        let base = zpipe_io::default_scene();
+        let mut state = ViewState::initial(&base, 700, 700);
+        state.camera = orbit::orbit(&state.camera, 12.0, 34.0);
+        state.modes = Modes { cull: CullMode::Front, ..state.modes };
+        let scene = state.scene(&base);
+        let text = format!("{}\n[[object]]\nmesh = \"builtin:cube\"\n", view_snippet(&scene.camera, &scene.render));
+        let parsed = reparse(&text);
+        assert_eq!(parsed.camera, state.camera);
+        assert_eq!(Modes::of(&parsed.render), state.modes);
     }
 
     #[test]

@@ -130,10 +130,11 @@ impl Viewer {
         }
     }
 
-    /// Prints the camera and writes the whole view as a scene file.
+    /// Prints the camera and modes, and writes the whole view as a scene file.
     fn save_scene(&self) {
-        println!("{}", save::camera_toml(&self.state.camera));
-        let text = save::scene_toml(&self.state.scene(&self.scene), &self.meshes);
+        let scene = self.state.scene(&self.scene);
+        println!("{}", save::view_snippet(&scene.camera, &scene.render));
+        let text = save::scene_toml(&scene, &self.meshes);
         match save::write_atomic(&self.options.scene_file, &text) {
             Ok(()) => eprintln!("zpipe: wrote {}", self.options.scene_file.display()),
             Err(e) => eprintln!("zpipe: error: {e}"),
