@@ -3,7 +3,7 @@
 //! - the S screenshot has exactly the pixels `zpipe render` gives for the P scene file,
 //! - the window, as the X server holds it (xwd), shows those pixels under the status line,
 //! - the inputs did what they should (A/D turn the model 10° a press, the wheel zooms, a
-//!   drag orbits, the mode keys switch modes, a resize resizes the render).
+//!   drag orbits, the mode keys switch modes, M turns on MSAA, a resize resizes the render).
 //!
 //! Needs `Xvfb`, `xdotool` and `xwd` (Debian: xvfb, xdotool, x11-apps). Without them the
 //! test prints a note and passes, unless `ZPIPE_REQUIRE_XVFB=1` (set by `.ci/run`), when it
@@ -93,8 +93,9 @@ fn the_viewer_shows_and_saves_what_render_draws() {
     // A resized window renders at its new size.
     xdotool(d, &["windowsize", &window, "200", "150"]);
     poll(PATIENCE, "the window to take its new size", || display.window_size(&window) == (200, 150));
-    // And the mode keys: 2 normal shader, F phong → flat, C no culling → back, V painter.
-    xdotool(d, &["mousemove", "--window", &window, "100", "75", "key", "2", "f", "c", "v", "s", "p"]);
+    // And the mode keys: 2 normal shader, F phong → flat, C no culling → back, V painter,
+    // M multisampling on.
+    xdotool(d, &["mousemove", "--window", &window, "100", "75", "key", "2", "f", "c", "v", "m", "s", "p"]);
     viewer.wait_for_line("wrote", &shot, 2, PATIENCE);
     viewer.wait_for_line("wrote", &saved, 2, PATIENCE);
     let scene: toml::Table = std::fs::read_to_string(&saved).unwrap().parse().unwrap();
@@ -103,6 +104,7 @@ fn the_viewer_shows_and_saves_what_render_draws() {
         .map(|key| scene["render"][*key].as_str().unwrap())
         .collect();
     assert_eq!(modes, ["normal", "flat", "back", "painter"]);
+    assert_eq!(scene["image"]["samples"].as_integer(), Some(4));
     let screenshot = read(&shot);
     assert_eq!((screenshot.0, screenshot.1), (200, 150));
     render(&saved, &rendered);

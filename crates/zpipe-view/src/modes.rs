@@ -1,7 +1,10 @@
 //! The rendering modes the keyboard switches, and what each key does.
 
 use minifb::Key;
-use zpipe::{CullMode, Frequency, RenderSettings, ShaderKind, Visibility};
+use zpipe::{CullMode, Frequency, Scene, ShaderKind, Visibility};
+
+/// Samples per pixel when M turns multisampling on (llvmpipe's 4x pattern).
+pub const MSAA_SAMPLES: u32 = 4;
 
 /// Degrees one press of A or D turns the model about the vertical axis (GAMES101's step).
 pub const SPIN_STEP_DEGREES: f64 = 10.0;
@@ -17,25 +20,30 @@ pub struct Modes {
     pub visibility: Visibility,
     /// Face culling.
     pub cull: CullMode,
+    /// Coverage samples per pixel (1: no multisampling).
+    pub samples: u32,
 }
 
 impl Modes {
     /// The modes a scene starts with.
     #[must_use]
-    pub fn of(render: &RenderSettings) -> Self {
-        Self { shader: render.shader, frequency: render.frequency, visibility: render.visibility, cull: render.cull }
+    pub fn of(scene: &Scene) -> Self {
+        let render = &scene.render;
+        Self {
+            shader: render.shader,
+            frequency: render.frequency,
+            visibility: render.visibility,
+            cull: render.cull,
+            samples: scene.image.samples,
+        }
     }
 
-    /// `render` with these modes.
-    #[must_use]
-    pub fn apply_to(self, render: RenderSettings) -> RenderSettings {
-        RenderSettings {
-            shader: self.shader,
-            frequency: self.frequency,
-            visibility: self.visibility,
-            cull: self.cull,
-            ..render
-        }
+    /// Sets these modes in `scene`.
+    pub fn apply_to(self, scene: &mut Scene) {
+        let render = &mut scene.render;
+        (render.shader, render.frequency, render.visibility, render.cull) =
+            (self.shader, self.frequency, self.visibility, self.cull);
+        scene.image.samples = self.samples;
     }
 
     /// The modes after `action`; actions that are not mode switches leave them as they are.
@@ -46,6 +54,7 @@ impl Modes {
             Action::NextFrequency => Self { frequency: next(Frequency::NAMES, self.frequency), ..self },
             Action::NextVisibility => Self { visibility: next(Visibility::NAMES, self.visibility), ..self },
             Action::NextCull => Self { cull: next(CullMode::NAMES, self.cull), ..self },
+            Action::ToggleMsaa => Self { samples: if self.samples > 1 { 1 } else { MSAA_SAMPLES }, ..self },
             _ => self,
         }
     }
@@ -53,7 +62,9 @@ impl Modes {
     /// The modes by name, for the status line.
     #[must_use]
     pub fn describe(self) -> String {
-        format!("{} {} {} cull:{}", self.shader.name(), self.frequency.name(), self.visibility.name(), self.cull.name())
+        let msaa = if self.samples > 1 { format!("{}x", self.samples) } else { "off".into() };
+        let (shader, frequency, visibility) = (self.shader.name(), self.frequency.name(), self.visibility.name());
+        format!("{shader} {frequency} {visibility} cull:{} msaa:{msaa}", self.cull.name())
     }
 }
 
@@ -68,6 +79,8 @@ pub enum Action {
     NextVisibility,
     /// The next culling mode (none → back → front → none).
     NextCull,
+    /// Multisampling off (1 sample) or on ([`MSAA_SAMPLES`]).
+    ToggleMsaa,
     /// Turn the model counter-clockwise about the vertical axis (seen from above).
     SpinLeft,
     /// Turn the model clockwise about the vertical axis.
@@ -96,6 +109,7 @@ pub fn action(key: Key) -> Option<Action> {
         Key::F => Action::NextFrequency,
         Key::V => Action::NextVisibility,
         Key::C => Action::NextCull,
+        Key::M => Action::ToggleMsaa,
         Key::A => Action::SpinLeft,
         Key::D => Action::SpinRight,
         Key::R => Action::Reset,
@@ -112,7 +126,7 @@ pub fn help() -> String {
     let shaders: Vec<String> =
         ShaderKind::NAMES.iter().enumerate().map(|(i, (name, _))| format!("{} {name}", i + 1)).collect();
     format!(
-        "keys: {}, F frequency, V visibility, C culling, A/D turn model, R reset, S screenshot, P save scene, \
+        "keys: {}, F frequency, V visibility, C culling, M MSAA, A/D turn model, R reset, S screenshot, P save scene, \
          Q/Esc quit; mouse: left drag orbit, right drag pan, wheel zoom",
         shaders.join(", ")
     )
@@ -139,7 +153,7 @@ mod tests {
 
     #[test]
     fn cycling_visits_every_value_and_wraps() {
-        let mut modes = Modes::of(&RenderSettings::default());
+        let mut modes = Modes::of(&Scene::new(Vec::new()));
         let mut seen = vec![modes.frequency];
         for _ in 0..Frequency::NAMES.len() {
             modes = modes.after(action(Key::F).expect("F is bound"));
@@ -150,6 +164,9 @@ mod tests {
         assert_eq!(culled.cull, CullMode::Front);
         assert_eq!(modes.after(Action::NextVisibility).visibility, Visibility::Painter);
         assert_eq!(modes.after(Action::SpinLeft), modes, "not a mode switch");
+        let msaa = modes.after(action(Key::M).expect("M is bound"));
+        assert_eq!((msaa.samples, msaa.after(Action::ToggleMsaa).samples), (MSAA_SAMPLES, 1));
+        assert_eq!(Modes { samples: 16, ..modes }.after(Action::ToggleMsaa).samples, 1);
     }
 
     #[test]
@@ -168,14 +185,18 @@ mod tests {
     }
 
     #[test]
-    fn modes_round_trip_through_render_settings() {
+    fn modes_round_trip_through_a_scene() {
         let modes = Modes {
             shader: ShaderKind::Depth,
             frequency: Frequency::Flat,
             visibility: Visibility::Painter,
             cull: CullMode::Back,
+            samples: 8,
         };
-        assert_eq!(Modes::of(&modes.apply_to(RenderSettings::default())), modes);
-        assert_eq!(modes.describe(), "depth flat painter cull:back");
+        let mut scene = Scene::new(Vec::new());
+        modes.apply_to(&mut scene);
+        assert_eq!(Modes::of(&scene), modes);
+        assert_eq!(modes.describe(), "depth flat painter cull:back msaa:8x");
+        assert!(Modes { samples: 1, ..modes }.describe().ends_with("msaa:off"));
     }
 }

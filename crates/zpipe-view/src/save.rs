@@ -43,6 +43,7 @@ pub fn scene_toml(scene: &Scene, meshes: &[String]) -> String {
             ("ambient", vec3_f32(render.ambient)),
             ("ambient_per_light", Value::Boolean(render.ambient_per_light)),
             ("output", name(render.output.name())),
+            ("antialias", name(render.antialias.name())),
         ]),
     );
     let lights =
@@ -171,8 +172,9 @@ mod tests {
         let mut state = ViewState::initial(&base, 321, 123);
         state.camera = orbit::zoom(&orbit::pan(&orbit::orbit(&state.camera, 37.0, -11.0), 5.0, 3.0, 123), 1.5);
         state.spin_degrees = -30.0;
-        state.modes = Modes { cull: CullMode::Back, ..state.modes };
-        let scene = state.scene(&base);
+        state.modes = Modes { cull: CullMode::Back, samples: 4, ..state.modes };
+        let mut scene = state.scene(&base);
+        scene.render.antialias = zpipe::Antialias::Ssaa;
         assert_eq!(reparse(&scene_toml(&scene, &["builtin:spot".into()])), scene);
     }
 
@@ -207,7 +209,7 @@ mod tests {
         let text = format!("{}\n[[object]]\nmesh = \"builtin:cube\"\n", view_snippet(&scene.camera, &scene.render));
         let parsed = reparse(&text);
         assert_eq!(parsed.camera, state.camera);
-        assert_eq!(Modes::of(&parsed.render), state.modes);
+        assert_eq!(Modes::of(&Scene { image: scene.image, ..parsed }), state.modes, "samples are in [image]");
     }
 
     #[test]

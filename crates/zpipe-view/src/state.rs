@@ -28,7 +28,7 @@ impl ViewState {
     /// The state that shows `scene` as it is, at `width × height`.
     #[must_use]
     pub fn initial(scene: &Scene, width: u32, height: u32) -> Self {
-        Self { camera: scene.camera, spin_degrees: 0.0, modes: Modes::of(&scene.render), width, height }
+        Self { camera: scene.camera, spin_degrees: 0.0, modes: Modes::of(scene), width, height }
     }
 
     /// `base` seen in this state.
@@ -38,7 +38,7 @@ impl ViewState {
         scene.camera = self.camera;
         scene.image.width = self.width;
         scene.image.height = self.height;
-        scene.render = self.modes.apply_to(scene.render);
+        self.modes.apply_to(&mut scene);
         for object in &mut scene.objects {
             object.transform = spun(object.transform, self.spin_degrees);
         }
