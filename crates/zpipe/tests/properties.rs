@@ -9,7 +9,9 @@ use proptest::prelude::*;
 use zpipe::camera::Camera;
 use zpipe::{CullMode, RasterState, Rasterizer, shapes};
 
-use common::{ClipTriangle, RASTERIZERS, Rng, bit_difference, coverage_counts, mask_text, render_tagged};
+use common::{
+    ClipTriangle, RASTERIZERS, Rng, bit_difference, coverage_counts, mask_text, render_tagged, sample_counts,
+};
 
 const SIZE: (u32, u32) = (96, 72);
 
@@ -46,6 +48,28 @@ proptest! {
             prop_assert_eq!(&front, &back, "front and back silhouettes differ");
             prop_assert!(all.iter().all(|&n| n == 0 || n == 2), "a crack or a double hit:\n{}", mask_text(&all, SIZE.0));
             prop_assert!(front.contains(&1), "the sphere is in view");
+        }
+    }
+
+    /// The same with 4 samples per pixel: each pixel counts the samples the front faces
+    /// cover, at most 4, the back faces cover the same, and where all 4 samples are inside
+    /// the silhouette, front and back together count exactly 8.
+    #[test]
+    fn a_closed_convex_mesh_covers_each_sample_once_from_the_front(
+        angle in 0.0f32..6.3,
+        tilt in -1.5f32..1.5,
+        scale in 0.5f32..4.0,
+    ) {
+        const SAMPLES: u32 = 4;
+        let triangles = sphere_in_clip_space(angle, tilt, scale);
+        for rasterizer in RASTERIZERS {
+            let counts = |cull| sample_counts(&triangles, SIZE, (16, SAMPLES), rasterizer, cull);
+            let (front, back, all) = (counts(CullMode::Back), counts(CullMode::Front), counts(CullMode::None));
+            prop_assert!(front.iter().all(|&n| n <= SAMPLES), "a sample hit twice:\n{}", mask_text(&front, SIZE.0));
+            prop_assert_eq!(&front, &back, "front and back silhouettes differ");
+            let sums: Vec<u32> = front.iter().zip(&back).map(|(f, b)| f + b).collect();
+            prop_assert_eq!(&all, &sums, "a crack or a double hit");
+            prop_assert!(front.contains(&SAMPLES) && front.iter().any(|&n| n > 0 && n < SAMPLES), "edges blend");
         }
     }
 

@@ -241,8 +241,20 @@ impl Shader for CoverageCounter {
 /// If any fragment lands outside the image.
 pub fn coverage_counts(
     triangles: &[ClipTriangle],
-    (width, height): (u32, u32),
+    size: (u32, u32),
     tile_size: u32,
+    rasterizer: Rasterizer,
+    cull: CullMode,
+) -> Vec<u32> {
+    sample_counts(triangles, size, (tile_size, 1), rasterizer, cull)
+}
+
+/// As [`coverage_counts`] with `samples` samples per pixel: a shader that may discard runs
+/// once per covered sample, so each pixel counts the samples its triangles cover.
+pub fn sample_counts(
+    triangles: &[ClipTriangle],
+    (width, height): (u32, u32),
+    (tile_size, samples): (u32, u32),
     rasterizer: Rasterizer,
     cull: CullMode,
 ) -> Vec<u32> {
@@ -253,7 +265,7 @@ pub fn coverage_counts(
     let draws = [Draw::new(&counter, &buffer)];
     let pass =
         Pass { draws: &draws, order: Order::Submission, state: RasterState::PAINTER.with_cull(cull), clear: None };
-    let mut framebuffer = Framebuffer::with_tile_size(width, height, tile_size).expect("valid image and tile size");
+    let mut framebuffer = Framebuffer::multisampled(width, height, tile_size, samples).expect("a valid framebuffer");
     Pipeline::new(rasterizer).run(&mut framebuffer, &pass).expect("submission order names only existing triangles");
     assert_eq!(counter.outside(), 0, "fragments outside the {width}×{height} image");
     counter.hits()
