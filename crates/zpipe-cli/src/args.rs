@@ -3,8 +3,9 @@
 use std::path::PathBuf;
 
 use clap::{Args, Parser, Subcommand};
+use glam::DVec3;
 use zpipe::fixed::MAX_IMAGE_SIZE;
-use zpipe::{CullMode, Frequency, ShaderKind, Visibility};
+use zpipe::{Animation, CullMode, Frequency, Orbit, ShaderKind, Visibility};
 
 /// A fast, correct software graphics pipeline: z-buffer, Blinn-Phong, flat / Gouraud / Phong.
 ///
@@ -23,43 +24,70 @@ pub struct Cli {
 pub enum Command {
     /// Render a scene file or a mesh to a PNG.
     Render(RenderArgs),
+    /// Render a turntable (one full turn of the objects or the camera) to an animated GIF,
+    /// an animated PNG or a folder of numbered PNGs. Without an input: a rotating cube.
+    Animate(AnimateArgs),
+}
+
+/// `zpipe animate`: the flags override the scene's `[animation]` table.
+#[derive(Debug, Args)]
+pub struct AnimateArgs {
+    /// What to animate, and the flags that override the scene.
+    #[command(flatten)]
+    pub scene: SceneArgs,
+
+    /// Where to write: NAME.gif (animated GIF), NAME.png or NAME.apng (animated PNG), or a
+    /// folder (a path ending in /, an existing folder, or a name without extension) for
+    /// frame_0000.png, frame_0001.png, …. Written atomically.
+    #[arg(short, long, default_value = "animation.gif")]
+    pub output: PathBuf,
+
+    /// Frames in one full turn (default: the scene's, else 60).
+    #[arg(long, value_parser = clap::value_parser!(u32).range(1..=i64::from(Animation::MAX_FRAMES)))]
+    pub frames: Option<u32>,
+
+    /// Frames per second when played (default: the scene's, else 30; a GIF plays at most 50).
+    #[arg(long, value_parser = clap::value_parser!(u32).range(1..=i64::from(Animation::MAX_FPS)))]
+    pub fps: Option<u32>,
+
+    /// The turntable's axis as X,Y,Z, any non-zero length (default: the scene's, else 0,1,0).
+    #[arg(long, value_parser = axis, allow_hyphen_values = true)]
+    pub axis: Option<DVec3>,
+
+    /// What turns: "object" (every object, about the axis through the origin) or "camera"
+    /// (the eye, about the axis through the target) (default: the scene's, else object).
+    #[arg(long, value_parser = names(Orbit::NAMES))]
+    pub orbit: Option<String>,
+
+    /// Worker threads (default: all cores). The frames do not depend on it.
+    #[arg(long, value_parser = clap::value_parser!(u16).range(1..=1024))]
+    pub threads: Option<u16>,
+}
+
+/// An axis `X,Y,Z`: three finite numbers, not all zero.
+fn axis(text: &str) -> Result<DVec3, String> {
+    let numbers: Vec<f64> = text
+        .split(',')
+        .map(|n| n.trim().parse::<f64>().ok().filter(|x| x.is_finite()))
+        .collect::<Option<_>>()
+        .ok_or_else(|| format!("expected three numbers X,Y,Z such as 0,1,0, got {text:?}"))?;
+    let [x, y, z] = numbers[..] else {
+        return Err(format!("expected three numbers X,Y,Z such as 0,1,0, got {} numbers", numbers.len()));
+    };
+    let axis = DVec3::new(x, y, z);
+    axis.try_normalize().map(|_| axis).ok_or_else(|| format!("the axis must not be zero, got {text:?}"))
 }
 
 /// `zpipe render`.
 #[derive(Debug, Args)]
 pub struct RenderArgs {
-    /// A scene file (.toml), a mesh (.obj, or builtin:cube|sphere|plane|spot), or nothing for
-    /// the built-in default scene. A mesh is centred, scaled to fit the default camera's view
-    /// and drawn with the default camera, lights and material.
-    pub input: Option<PathBuf>,
+    /// What to render, and the flags that override the scene.
+    #[command(flatten)]
+    pub scene: SceneArgs,
 
     /// Where to write the PNG (written atomically).
     #[arg(short, long, default_value = "output.png")]
     pub output: PathBuf,
-
-    /// Image width in pixels (overrides the scene).
-    #[arg(long, value_parser = clap::value_parser!(u32).range(1..=i64::from(MAX_IMAGE_SIZE)))]
-    pub width: Option<u32>,
-
-    /// Image height in pixels (overrides the scene).
-    #[arg(long, value_parser = clap::value_parser!(u32).range(1..=i64::from(MAX_IMAGE_SIZE)))]
-    pub height: Option<u32>,
-
-    /// Surface shader (overrides the scene).
-    #[arg(long, value_parser = names(ShaderKind::NAMES))]
-    pub shader: Option<String>,
-
-    /// Shading frequency (overrides the scene).
-    #[arg(long, value_parser = names(Frequency::NAMES))]
-    pub frequency: Option<String>,
-
-    /// Hidden-surface removal (overrides the scene).
-    #[arg(long, value_parser = names(Visibility::NAMES))]
-    pub visibility: Option<String>,
-
-    /// Face culling (overrides the scene).
-    #[arg(long, value_parser = names(CullMode::NAMES))]
-    pub cull: Option<String>,
 
     /// Worker threads (default: all cores). The image does not depend on it.
     #[arg(long, value_parser = clap::value_parser!(u16).range(1..=1024))]
@@ -85,9 +113,42 @@ pub struct RenderArgs {
     /// Tile side in pixels, a power of two in 8..=1024. The image does not depend on it.
     #[arg(long, default_value_t = zpipe::framebuffer::DEFAULT_TILE_SIZE)]
     pub tile_size: u32,
+}
 
-    /// Refuse a render whose estimated memory (framebuffer, meshes, pipeline buffers) is
-    /// above this, instead of running out of memory part-way: "4GiB", "512MiB", "2e9".
+/// The input and the scene overrides that every command shares.
+#[derive(Debug, Args)]
+pub struct SceneArgs {
+    /// A scene file (.toml), a mesh (.obj, or builtin:cube|sphere|plane|spot), or nothing for
+    /// the built-in default scene. A mesh is centred, scaled to fit the default camera's view
+    /// and drawn with the default camera, lights and material.
+    pub input: Option<PathBuf>,
+
+    /// Image width in pixels (overrides the scene).
+    #[arg(long, value_parser = clap::value_parser!(u32).range(1..=i64::from(MAX_IMAGE_SIZE)))]
+    pub width: Option<u32>,
+
+    /// Image height in pixels (overrides the scene).
+    #[arg(long, value_parser = clap::value_parser!(u32).range(1..=i64::from(MAX_IMAGE_SIZE)))]
+    pub height: Option<u32>,
+
+    /// Surface shader (overrides the scene).
+    #[arg(long, value_parser = names(ShaderKind::NAMES))]
+    pub shader: Option<String>,
+
+    /// Shading frequency (overrides the scene).
+    #[arg(long, value_parser = names(Frequency::NAMES))]
+    pub frequency: Option<String>,
+
+    /// Hidden-surface removal (overrides the scene).
+    #[arg(long, value_parser = names(Visibility::NAMES))]
+    pub visibility: Option<String>,
+
+    /// Face culling (overrides the scene).
+    #[arg(long, value_parser = names(CullMode::NAMES))]
+    pub cull: Option<String>,
+
+    /// Refuse a job whose estimated memory (framebuffers, meshes, pipeline buffers, frames
+    /// held) is above this, instead of running out of memory part-way: "4GiB", "512MiB", "2e9".
     #[arg(long, default_value = DEFAULT_MEMORY_LIMIT, value_parser = memory_size)]
     pub memory_limit: u64,
 }

@@ -7,7 +7,7 @@ use glam::DVec3;
 use zpipe::{CullMode, Frequency, Object, Scene, ShaderKind, Transform, Visibility};
 use zpipe_io::{Error, default_scene, load_mesh_within, load_scene_within};
 
-use crate::args::RenderArgs;
+use crate::args::SceneArgs;
 
 /// A mesh given on the command line is scaled so that its bounding box's half-diagonal is
 /// this long: a sphere of radius 3 seen from the default camera (distance 10, 45°) fills
@@ -16,9 +16,14 @@ const FIT_RADIUS: f64 = 3.0;
 
 /// The scene the arguments describe, with the flags' overrides applied; a mesh file that
 /// alone would exceed `--memory-limit` is refused before it is loaded.
-pub fn scene(args: &RenderArgs) -> Result<Scene, Error> {
+pub fn scene(args: &SceneArgs) -> Result<Scene, Error> {
+    scene_or(args, || Ok(default_scene()))
+}
+
+/// [`scene`], with `default` the scene without an input.
+pub fn scene_or(args: &SceneArgs, default: impl FnOnce() -> Result<Scene, Error>) -> Result<Scene, Error> {
     let mut scene = match &args.input {
-        None => default_scene(),
+        None => default()?,
         Some(path) if path.extension().is_some_and(|e| e.eq_ignore_ascii_case("toml")) => {
             load_scene_within(path, args.memory_limit)?
         }
@@ -41,7 +46,7 @@ fn fitted_mesh_scene(mesh: &Path, memory_limit: u64) -> Result<Scene, Error> {
     Ok(Scene::new(vec![object]))
 }
 
-fn apply_overrides(scene: &mut Scene, args: &RenderArgs) {
+fn apply_overrides(scene: &mut Scene, args: &SceneArgs) {
     if let Some(w) = args.width {
         scene.image.width = w;
     }

@@ -1,7 +1,8 @@
-//! `zpipe`: render scenes and meshes to PNG, and time the pipeline.
+//! `zpipe`: render scenes and meshes to PNG, animate them, and time the pipeline.
 //!
 //! Exit codes: 0 success, 1 runtime failure (I/O, bad mesh, bad scene), 2 usage error.
 
+mod animate;
 mod args;
 mod input;
 mod render;
@@ -11,21 +12,26 @@ use std::process::ExitCode;
 
 use clap::Parser;
 
+use crate::animate::Failure;
 use crate::args::{Cli, Command, RenderArgs};
+
+/// The exit code of a usage error, as clap's own.
+const USAGE: u8 = 2;
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
-    let args = match cli.command {
-        Some(Command::Render(args)) => args,
-        None => RenderArgs::default_render(),
+    let result = match cli.command {
+        Some(Command::Render(args)) => render::run(&args).map_err(Failure::Runtime),
+        Some(Command::Animate(args)) => animate::run(&args),
+        None => render::run(&RenderArgs::default_render()).map_err(Failure::Runtime),
     };
-    match render::run(&args) {
-        Ok(()) => ExitCode::SUCCESS,
-        Err(message) => {
-            eprintln!("zpipe: error: {message}");
-            ExitCode::FAILURE
-        }
-    }
+    let (message, code) = match result {
+        Ok(()) => return ExitCode::SUCCESS,
+        Err(Failure::Usage(message)) => (message, ExitCode::from(USAGE)),
+        Err(Failure::Runtime(message)) => (message, ExitCode::FAILURE),
+    };
+    eprintln!("zpipe: error: {message}");
+    code
 }
 
 impl RenderArgs {
@@ -33,7 +39,7 @@ impl RenderArgs {
     fn default_render() -> Self {
         match Cli::parse_from(["zpipe", "render"]).command {
             Some(Command::Render(args)) => args,
-            None => unreachable!("the arguments name the render command"),
+            _ => unreachable!("the arguments name the render command"),
         }
     }
 }

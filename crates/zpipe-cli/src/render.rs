@@ -13,8 +13,8 @@ use crate::report::{FrameSample, Report};
 pub fn run(args: &RenderArgs) -> Result<(), String> {
     let threads = args.threads.map_or_else(rayon::current_num_threads, usize::from);
     let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().map_err(|e| e.to_string())?;
-    let scene = input::scene(args).map_err(|e| e.to_string())?;
-    check_memory(&scene, args.memory_limit)?;
+    let scene = input::scene(&args.scene).map_err(|e| e.to_string())?;
+    check_memory(&scene, args.scene.memory_limit)?;
     let rasterizer = if args.rasterizer == "reference" { Rasterizer::Reference } else { Rasterizer::Tiled };
     let mut renderer = SceneRenderer::with_options(&scene, rasterizer, args.tile_size).map_err(|e| e.to_string())?;
 
@@ -49,7 +49,7 @@ pub fn run(args: &RenderArgs) -> Result<(), String> {
 }
 
 /// Refuses a scene whose estimated memory is above `limit`, saying what takes it.
-fn check_memory(scene: &zpipe::Scene, limit: u64) -> Result<(), String> {
+pub fn check_memory(scene: &zpipe::Scene, limit: u64) -> Result<(), String> {
     let estimate = MemoryEstimate::of(scene);
     if estimate.total() <= limit {
         return Ok(());

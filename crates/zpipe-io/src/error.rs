@@ -35,6 +35,15 @@ pub enum Error {
         message: String,
     },
 
+    /// An output the chosen format cannot hold (a GIF too large or too fast).
+    #[error("{}: {message}", path.display())]
+    Output {
+        /// The output file.
+        path: PathBuf,
+        /// What does not fit.
+        message: String,
+    },
+
     // The system failed.
     /// Reading or writing a file failed.
     #[error("{}: {source}", path.display())]
@@ -51,6 +60,14 @@ pub enum Error {
         path: PathBuf,
         /// The encoder's reason.
         source: png::EncodingError,
+    },
+    /// The GIF encoder failed.
+    #[error("{}: cannot encode GIF: {source}", path.display())]
+    Gif {
+        /// The output file.
+        path: PathBuf,
+        /// The encoder's reason.
+        source: gif::EncodingError,
     },
 }
 

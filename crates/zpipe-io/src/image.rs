@@ -28,7 +28,7 @@ pub fn write_png(path: &Path, width: u32, height: u32, rgb: &[u8]) -> Result<(),
         _ => Path::new("."),
     };
     // tempfile's error names its random temporary file; the user wants the folder's reason.
-    let mut tmp = temp_builder().tempfile_in(dir).map_err(|e| io(cannot_create(&e)))?;
+    let mut tmp = temp_builder(".png.tmp", FILE_MODE).tempfile_in(dir).map_err(|e| io(cannot_create(&e)))?;
     encode(path, std::io::BufWriter::new(tmp.as_file_mut()), width, height, rgb)?;
     tmp.as_file_mut().flush().map_err(io)?;
     tmp.as_file().sync_all().map_err(io)?;
@@ -37,7 +37,7 @@ pub fn write_png(path: &Path, width: u32, height: u32, rgb: &[u8]) -> Result<(),
 }
 
 /// Why the output's folder takes no new file, without tempfile's path of the attempt.
-fn cannot_create(e: &std::io::Error) -> std::io::Error {
+pub(crate) fn cannot_create(e: &std::io::Error) -> std::io::Error {
     // tempfile appends ` at path "…/.zpipe-XXXXXX.png.tmp"` to the system's reason.
     let message = e.to_string();
     let reason = message.split(" at path ").next().unwrap_or(&message);
@@ -45,7 +45,7 @@ fn cannot_create(e: &std::io::Error) -> std::io::Error {
 }
 
 /// Encodes `rgb` as an 8-bit RGB PNG into `out`; `path` names it in errors.
-fn encode(path: &Path, mut out: impl Write, width: u32, height: u32, rgb: &[u8]) -> Result<(), Error> {
+pub(crate) fn encode(path: &Path, mut out: impl Write, width: u32, height: u32, rgb: &[u8]) -> Result<(), Error> {
     let mut encoder = png::Encoder::new(&mut out, width, height);
     encoder.set_color(png::ColorType::Rgb);
     encoder.set_depth(png::BitDepth::Eight);
@@ -56,13 +56,20 @@ fn encode(path: &Path, mut out: impl Write, width: u32, height: u32, rgb: &[u8])
     out.flush().map_err(|e| Error::io(path, e))
 }
 
-/// Temporary files for output, created with the permissions `File::create` would give the
-/// final file (`0o666` less the umask) rather than tempfile's private `0o600`.
-fn temp_builder() -> tempfile::Builder<'static, 'static> {
+/// The mode `File::create` gives a new file (less the umask).
+pub(crate) const FILE_MODE: u32 = 0o666;
+/// The mode `create_dir` gives a new folder (less the umask).
+pub(crate) const DIR_MODE: u32 = 0o777;
+
+/// Temporary files (and folders) for output, created with the permissions the final file
+/// would get (`mode` less the umask) rather than tempfile's private `0o600` / `0o700`.
+pub(crate) fn temp_builder(suffix: &str, mode: u32) -> tempfile::Builder<'static, '_> {
     let mut builder = tempfile::Builder::new();
-    builder.prefix(".zpipe-").suffix(".png.tmp");
+    builder.prefix(".zpipe-").suffix(suffix);
     #[cfg(unix)]
-    builder.permissions(std::os::unix::fs::PermissionsExt::from_mode(0o666));
+    builder.permissions(std::os::unix::fs::PermissionsExt::from_mode(mode));
+    #[cfg(not(unix))]
+    let _ = mode;
     builder
 }
 

@@ -2,12 +2,15 @@
 //!
 //! The edges of zpipe, where files come in and images go out: scene files ([`scene_file`],
 //! TOML), meshes ([`obj`], Wavefront OBJ through `tobj`, and the built-in shapes) and images
-//! ([`image`], PNG written atomically). The pipeline itself never touches a file.
+//! ([`image`], PNG written atomically; [`animation`], GIF, APNG and PNG sequences, with
+//! [`palette`] for the GIF's colours). The pipeline itself never touches a file.
 
+pub mod animation;
 mod error;
 pub mod image;
 pub mod meshes;
 pub mod obj;
+pub mod palette;
 pub mod scene_file;
 
 pub use error::Error;

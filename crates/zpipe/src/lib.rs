@@ -28,6 +28,7 @@
 //! [−1, 1], window depth in [0, 1], pixel centres at +0.5, counter-clockwise front faces in
 //! window space (y up), and image row 0 at the top.
 
+pub mod animation;
 pub mod bin;
 pub mod budget;
 pub mod camera;
@@ -53,6 +54,7 @@ pub mod state;
 pub mod transform;
 pub mod vertex;
 
+pub use animation::{Animation, Orbit};
 pub use budget::MemoryEstimate;
 pub use camera::{Camera, CameraError};
 pub use draw::{Draw, Order, Pass, PassStats, Pipeline, Rasterizer, TriangleRef, VertexBuffer};

@@ -7,6 +7,7 @@
 use glam::{DMat3, DMat4};
 use smallvec::SmallVec;
 
+use crate::camera::Camera;
 use crate::draw::{Draw, Order, Pass, PassStats, Pipeline, Rasterizer, TriangleRef, VertexBuffer};
 use crate::framebuffer::Framebuffer;
 use crate::mesh::{FlatVertex, MeshError};
@@ -52,7 +53,7 @@ impl SceneRenderer {
         if image.samples != 1 {
             return Err(Error::Samples(image.samples));
         }
-        scene.camera.validate()?;
+        scene.animation.camera(scene.camera).validate()?;
         Ok(Self {
             framebuffer: Framebuffer::with_tile_size(image.width, image.height, tile_size)?,
             clear: Clear { color: image.background, depth: 1.0 },
@@ -129,9 +130,10 @@ where
 /// frame allocates nothing (the draws borrow the prepared objects, so they cannot be kept).
 const INLINE_DRAWS: usize = 16;
 
-/// The per-scene matrices and settings the shaders are made from.
+/// The per-scene matrices and settings the shaders are made from, with the turntable applied.
 struct Context<'a> {
     scene: &'a Scene,
+    camera: Camera,
     view: DMat4,
     projection: DMat4,
 }
@@ -146,12 +148,18 @@ enum Space {
 impl<'a> Context<'a> {
     fn new(scene: &'a Scene) -> Self {
         let aspect = f64::from(scene.image.width) / f64::from(scene.image.height);
-        Self { scene, view: scene.camera.view(), projection: scene.camera.projection(aspect) }
+        let camera = scene.animation.camera(scene.camera);
+        Self { scene, camera, view: camera.view(), projection: camera.projection(aspect) }
+    }
+
+    /// An object's model matrix, on the turntable.
+    fn model(&self, object: &Object) -> DMat4 {
+        self.scene.animation.model(object.transform.matrix())
     }
 
     /// Matrices built in `f64` and rounded to `f32` once, like the reference renderer.
     fn spaces(&self, object: &Object, space: Space) -> Spaces {
-        let model = object.transform.matrix();
+        let model = self.model(object);
         let model_view = self.view * model;
         let shading = match space {
             Space::World => model,
@@ -169,7 +177,7 @@ impl<'a> Context<'a> {
         BlinnPhong {
             material: object.material,
             lights: self.scene.lights.clone(),
-            viewer: self.scene.camera.eye.as_vec3(),
+            viewer: self.camera.eye.as_vec3(),
             ambient: render.ambient,
             ambient_per_light: render.ambient_per_light,
         }
@@ -179,7 +187,7 @@ impl<'a> Context<'a> {
 /// Picks the shader for the scene's surface and frequency.
 fn prepare(ctx: &Context<'_>, rasterizer: Rasterizer) -> Result<Box<dyn Frame>, Error> {
     let render = &ctx.scene.render;
-    let camera = &ctx.scene.camera;
+    let camera = &ctx.camera;
     let lighting = match render.lighting {
         Lighting::World => Space::World,
         Lighting::Games101 => Space::View,
@@ -242,7 +250,7 @@ where
     let (state, painter_order) = match scene.render.visibility {
         Visibility::ZBuffer => (RasterState::Z_BUFFER, None),
         Visibility::Painter => {
-            let meshes: Vec<_> = scene.objects.iter().map(|o| (ctx.view * o.transform.matrix(), &*o.mesh)).collect();
+            let meshes: Vec<_> = scene.objects.iter().map(|o| (ctx.view * ctx.model(o), &*o.mesh)).collect();
             (RasterState::PAINTER, Some(painter::back_to_front(&meshes)))
         }
     };

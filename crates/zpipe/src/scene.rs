@@ -5,6 +5,7 @@ use std::sync::Arc;
 
 use glam::Vec3;
 
+use crate::animation::{Animation, Orbit};
 use crate::camera::Camera;
 use crate::mesh::{Mesh, NormalsMode};
 use crate::resolve::Encoding;
@@ -89,6 +90,7 @@ named!(Lighting { "world" => World, "games101" => Games101 });
 named!(CullMode { "none" => None, "back" => Back, "front" => Front });
 named!(NormalsMode { "auto" => Auto, "file" => File, "face" => Face, "smooth" => Smooth });
 named!(Encoding { "linear" => Linear, "srgb" => Srgb });
+named!(Orbit { "object" => Object, "camera" => Camera });
 
 /// The output image.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -181,6 +183,9 @@ pub struct Scene {
     pub lights: Vec<PointLight>,
     /// The objects, drawn in this order.
     pub objects: Vec<Object>,
+    /// The turntable: its angle turns the objects or the camera in every render, and
+    /// `zpipe animate` turns it a full circle.
+    pub animation: Animation,
 }
 
 impl Scene {
@@ -193,6 +198,7 @@ impl Scene {
             render: RenderSettings::default(),
             lights: PointLight::GAMES101.to_vec(),
             objects,
+            animation: Animation::DEFAULT,
         }
     }
 

@@ -14,8 +14,8 @@ use std::sync::Arc;
 use glam::DVec3;
 use toml::Value;
 use zpipe::{
-    Camera, CameraError, CullMode, Encoding, Frequency, ImageSettings, Lighting, Material, Mesh, NormalsMode, Object,
-    PointLight, RenderSettings, Rotation, Scene, ShaderKind, Transform, Visibility,
+    Animation, Camera, CameraError, CullMode, Encoding, Frequency, ImageSettings, Lighting, Material, Mesh,
+    NormalsMode, Object, Orbit, PointLight, RenderSettings, Rotation, Scene, ShaderKind, Transform, Visibility,
 };
 
 use self::fields::{Context, Field, Range, Section, show_vec};
@@ -26,7 +26,7 @@ mod fields;
 
 type Result<T> = std::result::Result<T, Error>;
 
-const TOP_KEYS: &[&str] = &["image", "camera", "render", "light", "object"];
+const TOP_KEYS: &[&str] = &["image", "camera", "render", "light", "object", "animation"];
 const IMAGE_KEYS: &[&str] = &["width", "height", "samples", "background"];
 const CAMERA_KEYS: &[&str] = &["eye", "target", "up", "fov_y", "near", "far"];
 const RENDER_KEYS: &[&str] =
@@ -35,6 +35,7 @@ const LIGHT_KEYS: &[&str] = &["position", "intensity"];
 const OBJECT_KEYS: &[&str] = &["mesh", "scale", "rotate", "translate", "normals", "material"];
 const ROTATE_KEYS: &[&str] = &["axis", "degrees"];
 const MATERIAL_KEYS: &[&str] = &["ka", "kd", "ks", "shininess"];
+const ANIMATION_KEYS: &[&str] = &["axis", "orbit", "angle", "frames", "fps"];
 
 /// The largest image side, the pipeline's limit.
 const MAX_SIZE: u32 = zpipe::fixed::MAX_IMAGE_SIZE;
@@ -81,6 +82,7 @@ fn parse(text: &str, file: &Path, base_dir: &Path, memory_limit: u64) -> Result<
     scene.image = image(&top.section("image", IMAGE_KEYS)?, scene.image)?;
     scene.camera = camera(&top.section("camera", CAMERA_KEYS)?, scene.camera)?;
     scene.render = render(&top.section("render", RENDER_KEYS)?, scene.render)?;
+    scene.animation = animation(&top.section("animation", ANIMATION_KEYS)?, scene.animation)?;
     if let Some(lights) = lights(&top)? {
         scene.lights = lights;
     }
@@ -228,16 +230,35 @@ fn scale(f: &Field) -> Result<DVec3> {
     }
 }
 
+/// A rotation axis, normalised; `try_normalize` also refuses axes so short that their length
+/// underflows.
+fn axis(f: &Field) -> Result<DVec3> {
+    let axis = f.vec3(Range::Any)?;
+    axis.try_normalize().ok_or_else(|| f.error(format!("expected a non-zero axis, got {}", show_vec(axis))))
+}
+
 fn rotation(s: &Section) -> Result<Rotation> {
     let d = Rotation::NONE;
-    let axis = |f: &Field| {
-        let axis = f.vec3(Range::Any)?;
-        // `try_normalize` also refuses axes so short that their length underflows.
-        axis.try_normalize().ok_or_else(|| f.error(format!("expected a non-zero axis, got {}", show_vec(axis))))
-    };
     Ok(Rotation {
         axis: s.read("axis", d.axis, axis)?,
         degrees: s.read("degrees", d.degrees, |f| f.number(Range::Any))?,
+    })
+}
+
+fn animation(s: &Section, d: Animation) -> Result<Animation> {
+    let count = |max: u32| {
+        move |f: &Field| {
+            let i = f.integer()?;
+            let n = u32::try_from(i).ok().filter(|n| (1..=max).contains(n));
+            n.ok_or_else(|| f.error(format!("expected an integer in 1..={max}, got {i}")))
+        }
+    };
+    Ok(Animation {
+        axis: s.read("axis", d.axis, axis)?,
+        orbit: s.read("orbit", d.orbit, |f| f.choice(Orbit::NAMES))?,
+        degrees: s.read("angle", d.degrees, |f| f.number(Range::Any))?,
+        frames: s.read("frames", d.frames, count(Animation::MAX_FRAMES))?,
+        fps: s.read("fps", d.fps, count(Animation::MAX_FPS))?,
     })
 }
 

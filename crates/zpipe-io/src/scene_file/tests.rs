@@ -244,8 +244,8 @@ fn no_prefix_of_a_valid_file_panics() {
 fn unknown_keys_and_tables_list_the_allowed_keys() {
     let obj = "[[object]]\nmesh = \"builtin:cube\"";
     check_errors(&[
-        ("foo = 1", "top level: unknown key \"foo\" (allowed: image, camera, render, light, object)"),
-        ("[foo]", "top level: unknown table \"foo\" (allowed: image, camera, render, light, object)"),
+        ("foo = 1", "top level: unknown key \"foo\" (allowed: image, camera, render, light, object, animation)"),
+        ("[foo]", "top level: unknown table \"foo\" (allowed: image, camera, render, light, object, animation)"),
         ("[image]\ndepth = 8", "[image]: unknown key \"depth\" (allowed: width, height, samples, background)"),
         ("[camera]\nzoom = 2", "[camera]: unknown key \"zoom\" (allowed: eye, target, up, fov_y, near, far)"),
         (
@@ -445,5 +445,31 @@ fn every_object_names_an_existing_mesh() {
             "[[object]]\nmesh = \"builtin:teapot\"",
             "[[object]] #1.mesh: no such built-in mesh \"builtin:teapot\" (built-ins: cube, sphere, plane, spot)",
         ),
+    ]);
+}
+
+#[test]
+fn the_animation_table_sets_the_turntable() {
+    let text =
+        format!("[animation]\naxis = [0, 0, 2]\norbit = \"camera\"\nangle = -30.5\nframes = 12\nfps = 24\n{CUBE}");
+    let animation = parse(&text).unwrap().animation;
+    let expected = Animation { axis: DVec3::Z, orbit: Orbit::Camera, degrees: -30.5, frames: 12, fps: 24 };
+    assert_eq!(animation, expected);
+    assert_eq!(parse(CUBE).unwrap().animation, Animation::DEFAULT);
+}
+
+#[test]
+fn bad_animation_values_name_the_key() {
+    check_errors(&[
+        ("[animation]\nspeed = 2", "[animation]: unknown key \"speed\" (allowed: axis, orbit, angle, frames, fps)"),
+        ("[animation]\naxis = [0, 0, 0]", "[animation].axis: expected a non-zero axis, got [0, 0, 0]"),
+        ("[animation]\naxis = [0, 1]", "[animation].axis: expected an array of 3 numbers, got an array of 2 elements"),
+        ("[animation]\nframes = 0", "[animation].frames: expected an integer in 1..=100000, got 0"),
+        ("[animation]\nframes = 2.5", "[animation].frames: expected an integer, got a float (2.5)"),
+        ("[animation]\nfps = 0", "[animation].fps: expected an integer in 1..=1000, got 0"),
+        ("[animation]\nfps = 1001", "[animation].fps: expected an integer in 1..=1000, got 1001"),
+        ("[animation]\nangle = \"90\"", "[animation].angle: expected a number, got \"90\""),
+        ("[animation]\norbit = \"light\"", "[animation].orbit: expected one of \"object\", \"camera\", got \"light\""),
+        ("animation = 1", "[animation]: expected a table, got an integer (1)"),
     ]);
 }
