@@ -4,10 +4,10 @@
 //! Each frame is a fresh [`SceneRenderer`] of the scene at that angle, so frame `i` is exactly
 //! what `zpipe render` draws for the scene saved at that angle. Frames are rendered a batch
 //! at a time, the frames of a batch in parallel (each frame's pipeline is parallel too), and
-//! written in order; no pixel depends on how the work was split.
+//! written in order while the next batch renders; no pixel depends on how the work was split.
 
 use std::path::Path;
-use std::time::{Duration, Instant};
+use std::time::Instant;
 
 use indicatif::{ProgressBar, ProgressStyle};
 use rayon::prelude::*;
@@ -23,9 +23,10 @@ use crate::input;
 const CUBE_SCENE: &str = include_str!("../../../examples/turntable/cube.toml");
 /// How the built-in cube scene is named in messages.
 const CUBE_SCENE_NAME: &str = "builtin:turntable-cube";
-/// Frames rendered at once per worker thread: enough to keep both levels of parallelism
-/// busy, few enough that a batch's frames are small next to what a GIF holds.
-const FRAMES_PER_WORKER: usize = 2;
+/// Frames rendered at once per worker thread. One frame per worker (frames in parallel, each
+/// pipeline parallel too) and one frame at a time (only the pipeline parallel) measured within
+/// a few per cent of each other on 2 cores (see ARCHITECTURE.md); more per worker was slower.
+const FRAMES_PER_WORKER: usize = 1;
 
 /// Why `zpipe animate` failed: the command line (exit 2) or the run (exit 1).
 pub enum Failure {
@@ -46,7 +47,7 @@ pub fn run(args: &AnimateArgs) -> Result<(), Failure> {
     let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().map_err(|e| runtime(e.to_string()))?;
     let mut scene = input::scene_or(&args.scene, cube_scene).map_err(|e| runtime(e.to_string()))?;
     scene.animation = animation(args, scene.animation);
-    let batch = threads * FRAMES_PER_WORKER;
+    let batch = u32::try_from(threads * FRAMES_PER_WORKER).unwrap_or(u32::MAX);
     check_memory(&scene, format, batch, args.scene.memory_limit).map_err(runtime)?;
     check_gif_speed(args, format, scene.animation.fps)?;
     // A scene that cannot be drawn is refused before anything is written. The other frames
@@ -61,36 +62,45 @@ pub fn run(args: &AnimateArgs) -> Result<(), Failure> {
 
     let progress = progress_bar(frames);
     let start = Instant::now();
-    let mut rendering = Duration::ZERO;
-    for first in (0..frames).step_by(batch) {
-        let last = frames.min(first + batch as u32);
-        let batch_start = Instant::now();
-        let rgb: Vec<Vec<u8>> = pool
-            .install(|| (first..last).into_par_iter().map(|i| renderer(i).map(rgb8)).collect::<Result<_, _>>())
-            .map_err(runtime)?;
-        rendering += batch_start.elapsed();
-        for frame in &rgb {
-            writer.push(frame).map_err(|e| runtime(e.to_string()))?;
+    let render_batch = |first: u32| -> Result<Vec<Vec<u8>>, String> {
+        let last = frames.min(first.saturating_add(batch));
+        (first..last).into_par_iter().map(|i| renderer(i).map(rgb8)).collect()
+    };
+    let write_batch = |writer: &mut Writer, rgb: Vec<Vec<u8>>| -> Result<(), String> {
+        for frame in rgb {
+            writer.push(frame).map_err(|e| e.to_string())?;
             progress.inc(1);
         }
-    }
+        Ok(())
+    };
+    // Writing a batch (encoding, for a GIF copying) overlaps with rendering the next.
+    pool.install(|| {
+        let mut pending = render_batch(0)?;
+        for first in (batch..frames).step_by(batch as usize) {
+            let (next, written) = rayon::join(|| render_batch(first), || write_batch(&mut writer, pending));
+            written?;
+            pending = next?;
+        }
+        write_batch(&mut writer, pending)
+    })
+    .map_err(runtime)?;
     if format.holds_frames() {
         progress.set_message("building the palette and encoding");
     }
     let palette = pool.install(|| writer.finish()).map_err(|e| runtime(e.to_string()))?;
     progress.finish_and_clear();
 
-    let per_frame = rendering.as_secs_f64() * 1000.0 / f64::from(frames);
+    let elapsed = start.elapsed().as_secs_f64();
+    let per_frame = elapsed * 1000.0 / f64::from(frames);
     let palette =
         palette.map_or_else(String::new, |e| format!(", palette error mean {:.2} max {} of 255", e.mean, e.max));
     eprintln!(
         "zpipe: wrote {} ({frames} frames of {}×{} at {fps} fps, {} triangles, {per_frame:.2} ms per frame, \
-         {:.2} s in all, {threads} threads{palette})",
+         {elapsed:.2} s in all, {threads} threads{palette})",
         args.output.display(),
         movie.width,
         movie.height,
         scene.triangle_count(),
-        start.elapsed().as_secs_f64(),
     );
     Ok(())
 }
@@ -138,13 +148,14 @@ fn cube_scene() -> Result<Scene, zpipe_io::Error> {
 }
 
 /// Refuses an animation whose renderers and held frames would not fit in `limit`.
-fn check_memory(scene: &Scene, format: Format, batch: usize, limit: u64) -> Result<(), String> {
+fn check_memory(scene: &Scene, format: Format, batch: u32, limit: u64) -> Result<(), String> {
     let frames = u64::from(scene.animation.frames);
-    let concurrent = frames.min(batch as u64);
+    let concurrent = frames.min(u64::from(batch));
     let renderers = MemoryEstimate::of(scene).total() * concurrent;
     let pixels = u64::from(scene.image.width) * u64::from(scene.image.height);
-    // RGB8 frames, and for a GIF their palette indices, all held until the end.
-    let (held_frames, per_frame) = if format.holds_frames() { (frames, 3 + 1) } else { (concurrent, 3) };
+    // RGB8 frames: for a GIF all of them and their palette indices, held until the end;
+    // otherwise the batch being written and the one being rendered.
+    let (held_frames, per_frame) = if format.holds_frames() { (frames, 3 + 1) } else { (2 * concurrent, 3) };
     let held = held_frames * pixels * per_frame;
     let total = renderers + held;
     if total <= limit {

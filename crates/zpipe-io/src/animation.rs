@@ -16,6 +16,8 @@ use std::fs::File;
 use std::io::{BufWriter, Write};
 use std::path::{Path, PathBuf};
 
+use rayon::prelude::*;
+
 use crate::Error;
 use crate::image::{DIR_MODE, FILE_MODE, cannot_create, encode, temp_builder};
 use crate::palette::{Palette, PaletteError};
@@ -26,6 +28,9 @@ const GIF_TICKS_PER_SECOND: u64 = 100;
 pub const MAX_GIF_FPS: u32 = 50;
 /// The largest GIF side (its sizes are 16-bit).
 const MAX_GIF_SIZE: u32 = u16::MAX as u32;
+/// PNG compression of animations: `Fast` (fdeflate) writes 700 × 700 frames four times as
+/// fast as `Balanced`, the rate-limiting step before, for files about a quarter larger.
+const COMPRESSION: png::Compression = png::Compression::Fast;
 /// Digits of the frame numbers in sequence file names, at least.
 const SEQUENCE_DIGITS: usize = 4;
 
@@ -166,28 +171,28 @@ impl Writer {
         Ok(Self { path: path.into(), movie, target, pushed: 0 })
     }
 
-    /// Adds the next frame, RGB8 row-major, `width · height · 3` bytes.
+    /// Adds the next frame, RGB8 row-major, `width · height · 3` bytes (a GIF keeps it).
     ///
     /// # Errors
     /// [`Error::Io`] or [`Error::Png`] if writing fails.
     ///
     /// # Panics
     /// If `rgb` has the wrong size or more frames are pushed than the movie has.
-    pub fn push(&mut self, rgb: &[u8]) -> Result<(), Error> {
+    pub fn push(&mut self, rgb: Vec<u8>) -> Result<(), Error> {
         let Movie { width, height, frames, .. } = self.movie;
         assert_eq!(rgb.len(), width as usize * height as usize * 3, "RGB8 frame size");
         assert!(self.pushed < frames, "more frames than the movie has");
         let png_error = |source| Error::Png { path: self.path.clone(), source };
         match &mut self.target {
-            Target::Gif { frames, .. } => frames.push(rgb.to_vec()),
+            Target::Gif { frames, .. } => frames.push(rgb),
             Target::Apng { png, .. } => {
                 png.set_frame_delay(1, self.movie.fps as u16).map_err(png_error)?;
-                png.write_image_data(rgb).map_err(png_error)?;
+                png.write_image_data(&rgb).map_err(png_error)?;
             }
             Target::Sequence { dir, .. } => {
                 let file = dir.path().join(sequence_name(self.pushed, frames));
                 let out = BufWriter::new(File::create(&file).map_err(|e| Error::io(&self.path, e))?);
-                encode(&self.path, out, width, height, rgb)?;
+                encode(&self.path, out, width, height, &rgb, COMPRESSION)?;
             }
         }
         self.pushed += 1;
@@ -252,17 +257,26 @@ fn write_gif(
     let (width, height) = (movie.width as u16, movie.height as u16);
     let mut encoder = gif::Encoder::new(out, width, height, palette.rgb()).map_err(gif_error)?;
     encoder.set_repeat(gif::Repeat::Infinite).map_err(gif_error)?;
+    let errors: Vec<PaletteError> = frames.par_iter().zip(&indexed).map(|(rgb, i)| palette.error(rgb, i)).collect();
+    // LZW-compressing the frames is independent work; writing them is in order.
+    let compressed: Vec<gif::Frame<'static>> = (0..movie.frames)
+        .into_par_iter()
+        .zip(indexed)
+        .map(|(i, indices)| {
+            let frame = gif::Frame::from_indexed_pixels(width, height, indices, None);
+            let mut frame = gif::Frame { delay: gif_delay(i, movie.fps), ..frame };
+            frame.make_lzw_pre_encoded();
+            frame
+        })
+        .collect();
+    for frame in &compressed {
+        encoder.write_lzw_pre_encoded_frame(frame).map_err(gif_error)?;
+    }
     let mut worst = PaletteError::default();
     let mut sum = 0.0;
-    for (i, (rgb, indices)) in (0..).zip(frames.iter().zip(indexed)) {
-        let error = palette.error(rgb, &indices);
+    for error in errors {
         worst.max = worst.max.max(error.max);
         sum += error.mean;
-        let frame = gif::Frame {
-            delay: gif_delay(i, movie.fps),
-            ..gif::Frame::from_indexed_pixels(width, height, indices, None)
-        };
-        encoder.write_frame(&frame).map_err(gif_error)?;
     }
     encoder.into_inner().map_err(gif_error)?;
     worst.mean = sum / frames.len().max(1) as f64;
@@ -281,6 +295,7 @@ fn apng(path: &Path, movie: Movie) -> Result<Target, Error> {
     let mut encoder = png::Encoder::new(BufWriter::new(file), movie.width, movie.height);
     encoder.set_color(png::ColorType::Rgb);
     encoder.set_depth(png::BitDepth::Eight);
+    encoder.set_compression(COMPRESSION);
     encoder.set_animated(movie.frames, 0).map_err(png_error)?;
     encoder.set_frame_delay(1, fps).map_err(png_error)?;
     Ok(Target::Apng { png: encoder.write_header().map_err(png_error)?, output })
@@ -309,4 +324,48 @@ fn finish_sequence(path: &Path, dir: tempfile::TempDir, into_existing: bool, fra
         std::fs::rename(dir.path().join(&name), path.join(&name)).map_err(io)?;
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_path_chooses_the_format() {
+        let dir = tempfile::tempdir().unwrap();
+        let existing = dir.path().join("shots.png");
+        std::fs::create_dir(&existing).unwrap();
+        for (path, format) in [
+            (Path::new("spin.gif"), Format::Gif),
+            (Path::new("SPIN.GIF"), Format::Gif),
+            (Path::new("spin.png"), Format::Apng),
+            (Path::new("spin.apng"), Format::Apng),
+            (Path::new("frames"), Format::Sequence),
+            (Path::new("out/frames.v2/"), Format::Sequence),
+            (&existing, Format::Sequence),
+        ] {
+            assert_eq!(Format::for_path(path), Ok(format), "{}", path.display());
+        }
+        let err = Format::for_path(Path::new("spin.mp4")).unwrap_err();
+        assert_eq!(
+            err,
+            "spin.mp4: unknown output type \".mp4\" (use .gif, .png for an animated PNG, or a folder for a PNG sequence)"
+        );
+    }
+
+    #[test]
+    fn sequence_names_sort_in_frame_order() {
+        assert_eq!(sequence_name(7, 60), "frame_0007.png");
+        assert_eq!(sequence_name(9999, 10_000), "frame_9999.png");
+        assert_eq!(sequence_name(42, 10_001), "frame_00042.png");
+    }
+
+    #[test]
+    fn gif_delays_add_up_to_the_exact_time() {
+        for fps in [1, 7, 24, 25, 30, 50] {
+            let total: u32 = (0..fps).map(|i| u32::from(gif_delay(i, fps))).sum();
+            assert_eq!(total, 100, "{fps} frames at {fps} fps last one second");
+        }
+        assert_eq!(gif_delay(0, 1), 100);
+    }
 }

@@ -21,7 +21,7 @@ pub fn write_png(path: &Path, width: u32, height: u32, rgb: &[u8]) -> Result<(),
     if std::fs::metadata(path).is_ok_and(|m| !m.is_file() && !m.is_dir()) {
         // A device or pipe (`-o /dev/null`): renaming over it would replace it with a file.
         let file = std::fs::OpenOptions::new().write(true).open(path).map_err(io)?;
-        return encode(path, std::io::BufWriter::new(file), width, height, rgb);
+        return encode(path, std::io::BufWriter::new(file), width, height, rgb, png::Compression::Balanced);
     }
     let dir = match path.parent() {
         Some(p) if !p.as_os_str().is_empty() => p,
@@ -29,7 +29,7 @@ pub fn write_png(path: &Path, width: u32, height: u32, rgb: &[u8]) -> Result<(),
     };
     // tempfile's error names its random temporary file; the user wants the folder's reason.
     let mut tmp = temp_builder(".png.tmp", FILE_MODE).tempfile_in(dir).map_err(|e| io(cannot_create(&e)))?;
-    encode(path, std::io::BufWriter::new(tmp.as_file_mut()), width, height, rgb)?;
+    encode(path, std::io::BufWriter::new(tmp.as_file_mut()), width, height, rgb, png::Compression::Balanced)?;
     tmp.as_file_mut().flush().map_err(io)?;
     tmp.as_file().sync_all().map_err(io)?;
     tmp.persist(path).map_err(|e| io(e.error))?;
@@ -45,8 +45,16 @@ pub(crate) fn cannot_create(e: &std::io::Error) -> std::io::Error {
 }
 
 /// Encodes `rgb` as an 8-bit RGB PNG into `out`; `path` names it in errors.
-pub(crate) fn encode(path: &Path, mut out: impl Write, width: u32, height: u32, rgb: &[u8]) -> Result<(), Error> {
+pub(crate) fn encode(
+    path: &Path,
+    mut out: impl Write,
+    width: u32,
+    height: u32,
+    rgb: &[u8],
+    compression: png::Compression,
+) -> Result<(), Error> {
     let mut encoder = png::Encoder::new(&mut out, width, height);
+    encoder.set_compression(compression);
     encoder.set_color(png::ColorType::Rgb);
     encoder.set_depth(png::BitDepth::Eight);
     let png_error = |source| Error::Png { path: path.into(), source };
