@@ -162,7 +162,7 @@ fn check_memory(scene: &Scene, format: Format, batch: u32, limit: u64) -> Result
         return Ok(());
     }
     let (width, height) = (scene.image.width, scene.image.height);
-    let hint = if format.holds_frames() { "; a .png or a folder holds no frames" } else { "" };
+    let hint = if format.holds_frames() { "; a .png or a folder holds only the frames in flight" } else { "" };
     Err(format!(
         "animating {frames} frames of {width}×{height} needs about {} ({concurrent} renderers {}, frames held {}), \
          over the memory limit of {}; raise it with --memory-limit, or use fewer frames or pixels{hint}",
