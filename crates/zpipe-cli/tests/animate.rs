@@ -103,6 +103,19 @@ fn a_gif_has_every_frame_at_its_size_and_delay() {
 }
 
 #[test]
+fn without_a_terminal_there_is_no_progress_bar_only_the_summary() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("spin.png");
+    let output =
+        zpipe(&["animate", "builtin:cube", "--width", "16", "--height", "16", "--frames", "3", "-o", path(&out)]);
+    let stderr = String::from_utf8(output.stderr).unwrap();
+    assert!(output.status.success(), "{stderr}");
+    assert_eq!(stderr.lines().count(), 1, "{stderr:?}");
+    assert!(stderr.starts_with("zpipe: wrote ") && stderr.contains("(3 frames of 16×16 at 30 fps"), "{stderr}");
+    assert!(!stderr.contains('\r') && !stderr.contains('\u{1b}'), "no terminal control: {stderr:?}");
+}
+
+#[test]
 fn gif_frame_0_is_the_render_within_the_palette_error_and_the_cow_turns() {
     let dir = tempfile::tempdir().unwrap();
     let (gif, png) = (dir.path().join("a.gif"), dir.path().join("r.png"));

@@ -120,6 +120,44 @@ mod tests {
     }
 
     #[test]
+    fn a_scene_on_the_turntable_renders_as_the_object_rotated_by_hand() {
+        use std::sync::Arc;
+
+        use crate::scene::{Object, Scene};
+        use crate::transform::Transform;
+        use crate::{SceneRenderer, shapes};
+
+        let rgb = |scene: &Scene| {
+            let mut renderer = SceneRenderer::new(scene).expect("a valid scene");
+            renderer.render();
+            let mut rgb = Vec::new();
+            renderer.to_rgb8(&mut rgb);
+            rgb
+        };
+        // A box longer in x than in z: a quarter turn changes its silhouette.
+        let scale = DVec3::new(2.0, 1.0, 0.5);
+        let mut scene = Scene::new(vec![Object {
+            transform: Transform { scale, ..Transform::default() },
+            ..Object::new(Arc::new(shapes::cube()))
+        }]);
+        (scene.image.width, scene.image.height) = (40, 30);
+        let still = rgb(&scene);
+        let quarter = Rotation { axis: DVec3::Y, degrees: 90.0 };
+        let by_hand = Scene {
+            objects: vec![Object {
+                transform: Transform { scale, rotation: quarter, ..Transform::default() },
+                ..scene.objects[0].clone()
+            }],
+            ..scene.clone()
+        };
+        scene.animation.degrees = 90.0;
+        assert_eq!(rgb(&scene), rgb(&by_hand), "R · S is R · S, however it is reached");
+        assert_ne!(rgb(&scene), still);
+        scene.animation.degrees = 360.0;
+        assert_eq!(rgb(&scene), still, "a full turn is exactly no turn");
+    }
+
+    #[test]
     fn the_camera_orbits_its_target() {
         let camera = Camera { target: DVec3::new(0.0, 0.0, 5.0), ..Camera::default() };
         let half = Animation { orbit: Orbit::Camera, degrees: 180.0, ..Animation::DEFAULT };
