@@ -119,8 +119,8 @@ pub struct RenderArgs {
 #[derive(Debug, Args)]
 pub struct SceneArgs {
     /// A scene file (.toml), a mesh (.obj, or builtin:cube|sphere|plane|spot), or nothing for
-    /// the built-in default scene. A mesh is centred, scaled to fit the default camera's view
-    /// and drawn with the default camera, lights and material.
+    /// the built-in default scene (for animate: a turning cube). A mesh is centred, scaled to
+    /// fit the default camera's view and drawn with the default camera, lights and material.
     pub input: Option<PathBuf>,
 
     /// Image width in pixels (overrides the scene).

@@ -24,7 +24,7 @@ const SHADED: usize = PALETTE_SIZE - 1;
 const BACKGROUND_INDEX: u8 = 0;
 /// At most this many pixels train NeuQuant (an even sample of the histogram); more only adds
 /// time, since k-means refines the result on every colour.
-const MAX_TRAINING_PIXELS: usize = 1 << 18;
+const MAX_TRAINING_PIXELS: usize = 1 << 16;
 /// NeuQuant's sampling factor: 1 learns from every training pixel (best quality).
 const SAMPLE_FACTOR: i32 = 1;
 /// An opaque pixel's alpha for NeuQuant, which works on RGBA.
@@ -41,6 +41,8 @@ const TRAINED: usize = SHADED - OUTLIERS;
 pub struct Palette {
     colors: Vec<u8>,
     background: [u8; 3],
+    /// The entry of every colour the palette was trained on (each found once, not per frame).
+    entry: HashMap<[u8; 3], u8>,
 }
 
 /// How far the mapped frames are from the rendered ones, per 8-bit channel.
@@ -57,19 +59,24 @@ impl Palette {
     #[must_use]
     pub fn train(frames: &[Vec<u8>], background: [u8; 3]) -> Self {
         let histogram = histogram(frames, background);
-        let mut colors = background.to_vec();
-        if histogram.len() <= SHADED {
-            colors.extend(histogram.iter().flat_map(|&(rgb, _)| rgb));
+        let entries = if histogram.len() <= SHADED {
+            histogram.iter().map(|&(rgb, _)| rgb).collect()
         } else {
             let mut entries = neuquant(&histogram);
             for _ in 0..REFINE_ROUNDS {
                 entries = refine(&histogram, &entries);
             }
             add_outliers(&histogram, &mut entries);
-            colors.extend(entries.iter().flatten());
-        }
+            entries
+        };
+        let entry = histogram
+            .par_iter()
+            .map(|&(rgb, _)| (rgb, u8::try_from(nearest(&entries, rgb) + 1).expect("at most 255 entries")))
+            .collect();
+        let mut colors = background.to_vec();
+        colors.extend(entries.iter().flatten());
         colors.resize(PALETTE_SIZE * 3, 0);
-        Self { colors, background }
+        Self { colors, background, entry }
     }
 
     /// The palette as `[r, g, b, …]`, 256 entries.
@@ -82,16 +89,18 @@ impl Palette {
     #[must_use]
     pub fn map(&self, frame: &[u8]) -> Vec<u8> {
         let entries: Vec<[u8; 3]> = self.colors.chunks_exact(3).skip(1).map(|c| [c[0], c[1], c[2]]).collect();
-        // Smooth shading repeats colours a lot; the cache saves most of the searches.
-        let mut cache: HashMap<[u8; 3], u8> = HashMap::new();
-        let mut index = |p: &[u8]| -> u8 {
+        let index = |p: &[u8]| -> u8 {
             let rgb = [p[0], p[1], p[2]];
             if rgb == self.background {
                 return BACKGROUND_INDEX;
             }
-            *cache.entry(rgb).or_insert_with(|| u8::try_from(nearest(&entries, rgb) + 1).expect("255 entries"))
+            // A colour the palette was not trained on is searched for.
+            self.entry
+                .get(&rgb)
+                .copied()
+                .unwrap_or_else(|| u8::try_from(nearest(&entries, rgb) + 1).expect("255 entries"))
         };
-        frame.chunks_exact(3).map(&mut index).collect()
+        frame.chunks_exact(3).map(index).collect()
     }
 
     /// Maps every frame (in parallel; the result does not depend on the thread count).
@@ -119,13 +128,23 @@ impl Palette {
 /// Every colour but the background with its pixel count, in colour order (so that nothing
 /// depends on hashing).
 fn histogram(frames: &[Vec<u8>], background: [u8; 3]) -> Vec<([u8; 3], u64)> {
-    let mut counts: HashMap<[u8; 3], u64> = HashMap::new();
-    for p in frames.iter().flat_map(|f| f.chunks_exact(3)) {
-        let rgb = [p[0], p[1], p[2]];
-        if rgb != background {
-            *counts.entry(rgb).or_default() += 1;
+    let count = |frame: &Vec<u8>| {
+        let mut counts: HashMap<[u8; 3], u64> = HashMap::new();
+        for p in frame.chunks_exact(3) {
+            let rgb = [p[0], p[1], p[2]];
+            if rgb != background {
+                *counts.entry(rgb).or_default() += 1;
+            }
         }
-    }
+        counts
+    };
+    let merge = |mut a: HashMap<[u8; 3], u64>, b: HashMap<[u8; 3], u64>| {
+        for (rgb, n) in b {
+            *a.entry(rgb).or_default() += n;
+        }
+        a
+    };
+    let counts = frames.par_iter().map(count).reduce(HashMap::new, merge);
     let mut histogram: Vec<_> = counts.into_iter().collect();
     histogram.sort_unstable();
     histogram
