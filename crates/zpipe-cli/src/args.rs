@@ -5,7 +5,7 @@ use std::path::PathBuf;
 use clap::{Args, Parser, Subcommand};
 use glam::DVec3;
 use zpipe::fixed::MAX_IMAGE_SIZE;
-use zpipe::{Animation, CullMode, Frequency, Orbit, ShaderKind, Visibility};
+use zpipe::{Animation, Antialias, CullMode, Frequency, Orbit, ShaderKind, Visibility};
 
 /// A fast, correct software graphics pipeline: z-buffer, Blinn-Phong, flat / Gouraud / Phong.
 ///
@@ -24,6 +24,8 @@ pub struct Cli {
 pub enum Command {
     /// Render a scene file or a mesh to a PNG.
     Render(RenderArgs),
+    /// Show a scene file or a mesh in a window (X11), moved with the mouse and keyboard.
+    View(ViewArgs),
     /// Render a turntable (one full turn of the objects or the camera) to an animated GIF,
     /// an animated PNG or a folder of numbered PNGs. Without an input: a rotating cube.
     Animate(AnimateArgs),
@@ -78,6 +80,34 @@ fn axis(text: &str) -> Result<DVec3, String> {
     axis.try_normalize().map(|_| axis).ok_or_else(|| format!("the axis must not be zero, got {text:?}"))
 }
 
+/// `zpipe view`.
+#[derive(Debug, Args)]
+pub struct ViewArgs {
+    /// A scene file (.toml), a mesh (.obj, or builtin:cube|sphere|plane|spot), or nothing for
+    /// the built-in default scene, as for `zpipe render`.
+    pub input: Option<PathBuf>,
+
+    /// Initial window width (default: the scene's image width).
+    #[arg(long, value_parser = clap::value_parser!(u32).range(1..=i64::from(MAX_IMAGE_SIZE)))]
+    pub width: Option<u32>,
+
+    /// Initial window height (default: the scene's image height).
+    #[arg(long, value_parser = clap::value_parser!(u32).range(1..=i64::from(MAX_IMAGE_SIZE)))]
+    pub height: Option<u32>,
+
+    /// Where S writes the screenshot PNG (overwritten by each press).
+    #[arg(long, default_value = "zpipe-view.png")]
+    pub screenshot: PathBuf,
+
+    /// Where P writes the scene file of the current view (overwritten by each press).
+    #[arg(long, default_value = "zpipe-view.toml")]
+    pub save_scene: PathBuf,
+
+    /// Refuse a mesh file whose estimated memory is above this (as for `zpipe render`).
+    #[arg(long, default_value = DEFAULT_MEMORY_LIMIT, value_parser = memory_size)]
+    pub memory_limit: u64,
+}
+
 /// `zpipe render`.
 #[derive(Debug, Args)]
 pub struct RenderArgs {
@@ -115,7 +145,7 @@ pub struct RenderArgs {
     pub tile_size: u32,
 }
 
-/// The input and the scene overrides that every command shares.
+/// The input and the scene overrides that `render` and `animate` share.
 #[derive(Debug, Args)]
 pub struct SceneArgs {
     /// A scene file (.toml), a mesh (.obj, or builtin:cube|sphere|plane|spot), or nothing for
@@ -130,6 +160,15 @@ pub struct SceneArgs {
     /// Image height in pixels (overrides the scene).
     #[arg(long, value_parser = clap::value_parser!(u32).range(1..=i64::from(MAX_IMAGE_SIZE)))]
     pub height: Option<u32>,
+
+    /// Coverage samples per pixel: 1, 2, 4, 8 or 16 (overrides the scene).
+    #[arg(long, value_parser = ["1", "2", "4", "8", "16"])]
+    pub samples: Option<String>,
+
+    /// How pixels with several samples are shaded: "msaa" (once per pixel and triangle) or
+    /// "ssaa" (every sample) (overrides the scene).
+    #[arg(long, value_parser = names(Antialias::NAMES))]
+    pub antialias: Option<String>,
 
     /// Surface shader (overrides the scene).
     #[arg(long, value_parser = names(ShaderKind::NAMES))]

@@ -4,7 +4,7 @@ use std::path::Path;
 use std::sync::Arc;
 
 use glam::DVec3;
-use zpipe::{CullMode, Frequency, Object, Scene, ShaderKind, Transform, Visibility};
+use zpipe::{Antialias, CullMode, Frequency, Object, Scene, ShaderKind, Transform, Visibility};
 use zpipe_io::{Error, default_scene, load_mesh_within, load_scene_within};
 
 use crate::args::SceneArgs;
@@ -24,13 +24,25 @@ pub fn scene(args: &SceneArgs) -> Result<Scene, Error> {
 pub fn scene_or(args: &SceneArgs, default: impl FnOnce() -> Result<Scene, Error>) -> Result<Scene, Error> {
     let mut scene = match &args.input {
         None => default()?,
-        Some(path) if path.extension().is_some_and(|e| e.eq_ignore_ascii_case("toml")) => {
-            load_scene_within(path, args.memory_limit)?
-        }
-        Some(mesh) => fitted_mesh_scene(mesh, args.memory_limit)?,
+        Some(input) => load(Some(input), args.memory_limit)?,
     };
     apply_overrides(&mut scene, args);
     Ok(scene)
+}
+
+/// The scene a command line input names: the default scene, a scene file, or a mesh fitted
+/// to the default camera.
+pub fn load(input: Option<&Path>, memory_limit: u64) -> Result<Scene, Error> {
+    match input {
+        None => Ok(default_scene()),
+        Some(path) if is_scene_file(path) => load_scene_within(path, memory_limit),
+        Some(mesh) => fitted_mesh_scene(mesh, memory_limit),
+    }
+}
+
+/// Whether an input is read as a scene file (by its `.toml` extension).
+pub fn is_scene_file(path: &Path) -> bool {
+    path.extension().is_some_and(|e| e.eq_ignore_ascii_case("toml"))
 }
 
 /// The default camera, lights and material, looking at `mesh` centred and scaled to fit.
@@ -53,11 +65,15 @@ fn apply_overrides(scene: &mut Scene, args: &SceneArgs) {
     if let Some(h) = args.height {
         scene.image.height = h;
     }
+    if let Some(samples) = args.samples.as_deref().and_then(|s| s.parse().ok()) {
+        scene.image.samples = samples;
+    }
     let render = &mut scene.render;
     render.shader = pick(&args.shader, ShaderKind::from_name, render.shader);
     render.frequency = pick(&args.frequency, Frequency::from_name, render.frequency);
     render.visibility = pick(&args.visibility, Visibility::from_name, render.visibility);
     render.cull = pick(&args.cull, CullMode::from_name, render.cull);
+    render.antialias = pick(&args.antialias, Antialias::from_name, render.antialias);
 }
 
 /// The value a flag names, or `current` without the flag (clap has checked the name).

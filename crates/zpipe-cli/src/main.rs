@@ -7,6 +7,7 @@ mod args;
 mod input;
 mod render;
 mod report;
+mod view;
 
 use std::process::ExitCode;
 
@@ -22,6 +23,7 @@ fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
         Some(Command::Render(args)) => render::run(&args).map_err(Failure::Runtime),
+        Some(Command::View(args)) => view::run(&args).map_err(Failure::Runtime),
         Some(Command::Animate(args)) => animate::run(&args),
         None => render::run(&RenderArgs::default_render()).map_err(Failure::Runtime),
     };
