@@ -277,3 +277,14 @@ fn runtime_failures_leave_nothing_behind() {
     let line = failure(&[path(&fast)], "a.gif", 1);
     assert!(line.contains("the scene's [animation].fps asks for 60; write .png or a folder instead"), "{line}");
 }
+
+#[test]
+fn multisampled_frames_are_the_multisampled_renders() {
+    let dir = tempfile::tempdir().unwrap();
+    let (apng, png) = (dir.path().join("ms.png"), dir.path().join("r.png"));
+    let flags = ["--samples", "4", "--width", "48", "--height", "40"];
+    ok(&[&["animate", "builtin:spot", "--frames", "3", "-o", path(&apng)], &flags[..]].concat());
+    ok(&[&["render", "builtin:spot", "-o", path(&png)], &flags[..]].concat());
+    let (frames, _) = read_apng(&apng);
+    assert!(frames[0] == read_png(&png), "frame 0 is the 4× MSAA render");
+}
