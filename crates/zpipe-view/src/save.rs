@@ -46,6 +46,18 @@ pub fn scene_toml(scene: &Scene, meshes: &[String]) -> String {
             ("antialias", name(render.antialias.name())),
         ]),
     );
+    // The turntable too: the viewer draws its angle, so the saved file must carry it.
+    let turntable = &scene.animation;
+    doc.insert(
+        "animation".into(),
+        table([
+            ("axis", vec3(turntable.axis)),
+            ("orbit", name(turntable.orbit.name())),
+            ("angle", Value::Float(turntable.degrees)),
+            ("frames", Value::Integer(turntable.frames.into())),
+            ("fps", Value::Integer(turntable.fps.into())),
+        ]),
+    );
     let lights =
         scene.lights.iter().map(|l| table([("position", vec3_f32(l.position)), ("intensity", vec3_f32(l.intensity))]));
     doc.insert("light".into(), Value::Array(lights.collect()));
@@ -175,6 +187,8 @@ mod tests {
         state.modes = Modes { cull: CullMode::Back, samples: 4, ..state.modes };
         let mut scene = state.scene(&base);
         scene.render.antialias = zpipe::Antialias::Ssaa;
+        scene.animation =
+            zpipe::Animation { axis: DVec3::Z, orbit: zpipe::Orbit::Camera, degrees: 12.5, frames: 7, fps: 24 };
         assert_eq!(reparse(&scene_toml(&scene, &["builtin:spot".into()])), scene);
     }
 
