@@ -28,7 +28,7 @@ pub enum Command {
 /// `zpipe render`.
 #[derive(Debug, Args)]
 pub struct RenderArgs {
-    /// A scene file (.toml), a mesh (.obj, or builtin:cube|sphere|plane|spot), or nothing for
+    /// A scene file (.toml), a mesh (.obj, .gltf, .glb, or builtin:cube|sphere|plane|spot), or nothing for
     /// the built-in default scene. A mesh is centred, scaled to fit the default camera's view
     /// and drawn with the default camera, lights and material.
     pub input: Option<PathBuf>,

@@ -4,8 +4,9 @@ use std::path::Path;
 use std::sync::Arc;
 
 use glam::DVec3;
-use zpipe::{CullMode, Frequency, Object, Scene, ShaderKind, Transform, Visibility};
-use zpipe_io::{Error, default_scene, load_mesh_within, load_scene_within};
+use zpipe::fixed::MAX_IMAGE_SIZE;
+use zpipe::{CullMode, Frequency, Light, Material, Object, PointLight, Scene, ShaderKind, Transform, Visibility};
+use zpipe_io::{Error, MeshPart, default_scene, load_parts_within, load_scene_within};
 
 use crate::args::RenderArgs;
 
@@ -22,23 +23,87 @@ pub fn scene(args: &RenderArgs) -> Result<Scene, Error> {
         Some(path) if path.extension().is_some_and(|e| e.eq_ignore_ascii_case("toml")) => {
             load_scene_within(path, args.memory_limit)?
         }
+        Some(path) if zpipe_io::meshes::is_gltf(path) => gltf_scene(path)?,
         Some(mesh) => fitted_mesh_scene(mesh, args.memory_limit)?,
     };
     apply_overrides(&mut scene, args);
     Ok(scene)
 }
 
-/// The default camera, lights and material, looking at `mesh` centred and scaled to fit.
+/// The default camera, lights and material, looking at `mesh` (every part of it, each with
+/// its file's material) centred and scaled to fit.
 fn fitted_mesh_scene(mesh: &Path, memory_limit: u64) -> Result<Scene, Error> {
-    let mesh = load_mesh_within(&mesh.to_string_lossy(), Path::new(""), memory_limit)?;
-    let (min, max) = mesh.bounds();
-    let (centre, half_diagonal) = ((min + max).as_dvec3() * 0.5, (max - min).as_dvec3().length() * 0.5);
-    let scale = if half_diagonal > 0.0 { FIT_RADIUS / half_diagonal } else { 1.0 };
-    let object = Object {
-        transform: Transform { scale: DVec3::splat(scale), translation: -centre * scale, ..Transform::default() },
-        ..Object::new(Arc::new(mesh))
+    let parts = load_parts_within(&mesh.to_string_lossy(), Path::new(""), memory_limit)?;
+    let fit = Fit::of(&parts);
+    Ok(Scene::new(objects(parts, fit.transform())))
+}
+
+/// A glTF file as it says: with its camera, or fitted like any mesh without one; with its
+/// lights, or the default lights placed as they would be around a fitted mesh.
+fn gltf_scene(path: &Path) -> Result<Scene, Error> {
+    let gltf = zpipe_io::gltf::load(path)?;
+    let fit = Fit::of(&gltf.parts);
+    let transform = if gltf.camera.is_some() { Transform::default() } else { fit.transform() };
+    let mut scene = Scene::new(objects(gltf.parts, transform));
+    if let Some(camera) = gltf.camera {
+        scene.camera = camera.camera;
+        if let Some(aspect) = camera.aspect_ratio {
+            scene.image.width = ((f64::from(scene.image.height) * aspect).round() as u32).clamp(1, MAX_IMAGE_SIZE);
+        }
+        // The default lights, where they would be relative to the fitted mesh.
+        scene.lights = scene.lights.iter().map(|light| fit.unfit(*light)).collect();
+    }
+    if !gltf.lights.is_empty() {
+        scene.lights = gltf.lights;
+    }
+    Ok(scene)
+}
+
+/// One object per part, all with `transform`, each with its file's material (or the default).
+fn objects(parts: Vec<MeshPart>, transform: Transform) -> Vec<Object> {
+    let object = |part: MeshPart| Object {
+        transform,
+        material: part.material.map_or_else(Material::default, |m| m.material),
+        ..Object::new(Arc::new(part.mesh))
     };
-    Ok(Scene::new(vec![object]))
+    parts.into_iter().map(object).collect()
+}
+
+/// How a mesh is centred and scaled to fit the default camera's view.
+struct Fit {
+    centre: DVec3,
+    scale: f64,
+}
+
+impl Fit {
+    /// The fit of the bounding box of every part.
+    fn of(parts: &[MeshPart]) -> Self {
+        let (mut min, mut max) = (DVec3::INFINITY, DVec3::NEG_INFINITY);
+        for part in parts {
+            let (lo, hi) = part.mesh.bounds();
+            (min, max) = (min.min(lo.as_dvec3()), max.max(hi.as_dvec3()));
+        }
+        let (centre, half_diagonal) = ((min + max) * 0.5, (max - min).length() * 0.5);
+        let scale = if half_diagonal > 0.0 { FIT_RADIUS / half_diagonal } else { 1.0 };
+        Self { centre, scale }
+    }
+
+    /// The model transform that centres and scales.
+    fn transform(&self) -> Transform {
+        Transform { scale: DVec3::splat(self.scale), translation: -self.centre * self.scale, ..Transform::default() }
+    }
+
+    /// A light meant for the fitted mesh, moved to light the mesh where it is: positions
+    /// mapped back, intensities scaled with the square of the distances.
+    fn unfit(&self, light: Light) -> Light {
+        match light {
+            Light::Point(p) => Light::Point(PointLight {
+                position: (p.position.as_dvec3() / self.scale + self.centre).as_vec3(),
+                intensity: p.intensity / (self.scale * self.scale) as f32,
+            }),
+            directional => directional,
+        }
+    }
 }
 
 fn apply_overrides(scene: &mut Scene, args: &RenderArgs) {

@@ -1,15 +1,19 @@
 //! # zpipe-io
 //!
 //! The edges of zpipe, where files come in and images go out: scene files ([`scene_file`],
-//! TOML), meshes ([`obj`], Wavefront OBJ through `tobj`, and the built-in shapes) and images
+//! TOML), meshes ([`obj`], Wavefront OBJ through `tobj` with [`mtl`] materials; [`gltf`];
+//! and the built-in shapes) and images
 //! ([`image`], PNG written atomically). The pipeline itself never touches a file.
 
 mod error;
+pub mod gltf;
 pub mod image;
 pub mod meshes;
+pub mod mtl;
 pub mod obj;
 pub mod scene_file;
 
 pub use error::Error;
-pub use meshes::{default_scene, load_mesh, load_mesh_within};
-pub use scene_file::{load_scene, load_scene_within};
+pub use meshes::{MeshPart, default_scene, load_mesh, load_mesh_within, load_parts_within};
+pub use mtl::{MaterialSource, TextureSource};
+pub use scene_file::{LoadedScene, load_scene, load_scene_with_sources, load_scene_within};

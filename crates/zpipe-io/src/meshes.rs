@@ -4,9 +4,77 @@
 use std::path::Path;
 use std::sync::Arc;
 
-use zpipe::{Object, Rotation, Scene, Transform, shapes};
+use zpipe::{Mesh, MeshError, Object, Rotation, Scene, Transform, shapes};
 
-use crate::{Error, obj};
+use crate::mtl::MaterialSource;
+use crate::{Error, gltf, obj};
+
+/// A piece of a mesh file with one material: its triangles as a mesh of their own, and what
+/// the file says about their surface (`None` when it says nothing).
+#[derive(Clone, Debug, PartialEq)]
+pub struct MeshPart {
+    /// The triangles.
+    pub mesh: Mesh,
+    /// Their material, from the file.
+    pub material: Option<MaterialSource>,
+}
+
+/// Whether `path` names a glTF file (`.gltf` or `.glb`), by its extension.
+#[must_use]
+pub fn is_gltf(path: &Path) -> bool {
+    path.extension().is_some_and(|e| e.eq_ignore_ascii_case("gltf") || e.eq_ignore_ascii_case("glb"))
+}
+
+/// The mesh a scene or the command line names, split by material: an OBJ file with its
+/// `.mtl` materials ([`obj::load_parts_within`]), a glTF file's meshes placed by its node
+/// hierarchy ([`gltf::load`]), or a built-in (one part, no material).
+///
+/// # Errors
+/// As [`load_mesh_within`], [`obj::load_parts_within`] and [`gltf::load`].
+pub fn load_parts_within(spec: &str, base_dir: &Path, memory_limit: u64) -> Result<Vec<MeshPart>, Error> {
+    let path = base_dir.join(spec);
+    if spec.starts_with(BUILTIN_PREFIX) {
+        return Ok(vec![MeshPart { mesh: load_mesh_within(spec, base_dir, memory_limit)?, material: None }]);
+    }
+    if is_gltf(&path) {
+        return Ok(gltf::load(&path)?.parts);
+    }
+    obj::load_parts_within(&path, memory_limit)
+}
+
+/// The triangles `triangles` of `mesh` as a mesh of their own, with only the positions,
+/// normals and texture coordinates they use.
+pub(crate) fn submesh(mesh: &Mesh, triangles: &[usize]) -> Result<Mesh, MeshError> {
+    fn compact<T: Copy>(values: &[T], all: &[[u32; 3]], triangles: &[usize]) -> (Vec<T>, Vec<[u32; 3]>) {
+        let mut new_index = vec![u32::MAX; values.len()];
+        let mut kept = Vec::new();
+        let remapped = triangles
+            .iter()
+            .map(|&t| {
+                all[t].map(|i| {
+                    let slot = &mut new_index[i as usize];
+                    if *slot == u32::MAX {
+                        *slot = kept.len() as u32;
+                        kept.push(values[i as usize]);
+                    }
+                    *slot
+                })
+            })
+            .collect();
+        (kept, remapped)
+    }
+    let (positions, position_triangles) = compact(mesh.positions(), mesh.triangles(), triangles);
+    let mut part = Mesh::new(positions, position_triangles)?;
+    if let Some(normal_triangles) = mesh.normal_triangles() {
+        let (normals, normal_triangles) = compact(mesh.normals(), normal_triangles, triangles);
+        part = part.with_normals(normals, normal_triangles)?;
+    }
+    if let Some(uv_triangles) = mesh.tex_coord_triangles() {
+        let (uvs, uv_triangles) = compact(mesh.tex_coords(), uv_triangles, triangles);
+        part = part.with_tex_coords(uvs, uv_triangles)?;
+    }
+    Ok(part)
+}
 
 /// The prefix that names a built-in mesh instead of a file.
 pub const BUILTIN_PREFIX: &str = "builtin:";
@@ -68,6 +136,19 @@ pub fn default_scene() -> Scene {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_submesh_keeps_only_what_its_triangles_use() {
+        let cube = shapes::builtin("cube").unwrap();
+        let part = submesh(&cube, &[2, 3]).unwrap();
+        assert_eq!(part.triangles().len(), 2);
+        assert!(part.positions().len() <= 6);
+        for (k, &t) in [2, 3].iter().enumerate() {
+            let corners = |m: &Mesh, t: usize| m.triangles()[t].map(|i| m.positions()[i as usize]);
+            assert_eq!(corners(&part, k), corners(&cube, t));
+        }
+        assert_eq!(part.has_normals(), cube.has_normals());
+    }
 
     #[test]
     fn every_builtin_loads() {

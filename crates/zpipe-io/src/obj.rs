@@ -9,6 +9,8 @@
 //! so the count is that line), and a face survey checks every face's arity and indices
 //! before `tobj` runs.
 
+use std::cell::RefCell;
+use std::collections::VecDeque;
 use std::fs::File;
 use std::io::{BufRead, BufReader, Read};
 use std::path::Path;
@@ -18,9 +20,12 @@ use zpipe::budget::{Bytes, MAX_BYTES_PER_TRIANGLE};
 use zpipe::{Mesh, MeshError};
 
 use crate::Error;
+use crate::meshes::{MeshPart, submesh};
+use crate::mtl::{self, MaterialSource};
 
 /// Loads the OBJ file at `path`, streaming it: whatever the file holds, memory stays bounded
-/// by the mesh it describes (and one line, at most [`MAX_LINE_BYTES`]).
+/// by the mesh it describes (and one line, at most [`MAX_LINE_BYTES`]). Material libraries
+/// are not read: every triangle is in the one mesh.
 ///
 /// # Errors
 /// [`Error::Io`] if it cannot be read, [`Error::Syntax`] with the line of the first bad
@@ -35,15 +40,92 @@ pub fn load(path: &Path) -> Result<Mesh, Error> {
 /// # Errors
 /// As [`load`], and [`Error::Mesh`] with the estimate for a mesh over the limit.
 pub fn load_within(path: &Path, memory_limit: u64) -> Result<Mesh, Error> {
-    parse_from(|| File::open(path).map(|f| BufReader::with_capacity(READ_BUFFER_BYTES, f)), path, memory_limit)
+    parse_from(|| open_buffered(path), path, memory_limit, false).map(|parsed| parsed.mesh)
 }
 
-/// Parses OBJ text; `file` names it in errors.
+/// [`load_within`] with the materials of the file's `.mtl` libraries (`mtllib`, resolved
+/// against the OBJ's folder): one part per material the faces use (`usemtl`), in order of
+/// first use. A library that does not exist, or a `usemtl` of a material no library
+/// defines, is a warning on stderr; those faces get no material (`None`).
+///
+/// # Errors
+/// As [`load_within`], and [`Error::Syntax`] for a malformed library, at its line.
+pub fn load_parts_within(path: &Path, memory_limit: u64) -> Result<Vec<MeshPart>, Error> {
+    parse_from(|| open_buffered(path), path, memory_limit, true)?.into_parts()
+}
+
+fn open_buffered(path: &Path) -> std::io::Result<BufReader<File>> {
+    File::open(path).map(|f| BufReader::with_capacity(READ_BUFFER_BYTES, f))
+}
+
+/// Parses OBJ text; `file` names it in errors. Material libraries are not read.
 ///
 /// # Errors
 /// As [`load`], without the I/O.
 pub fn parse(bytes: &[u8], file: &Path) -> Result<Mesh, Error> {
-    parse_from(|| Ok(bytes), file, u64::MAX)
+    parse_from(|| Ok(bytes), file, u64::MAX, false).map(|parsed| parsed.mesh)
+}
+
+/// A parsed file: all its triangles, and the material of each.
+struct Parsed {
+    mesh: Mesh,
+    triangle_materials: Vec<Option<usize>>,
+    materials: Vec<MaterialSource>,
+}
+
+impl Parsed {
+    /// The mesh split by material.
+    fn into_parts(self) -> Result<Vec<MeshPart>, Error> {
+        let mut order: Vec<Option<usize>> = Vec::new();
+        for &m in &self.triangle_materials {
+            if !order.contains(&m) {
+                order.push(m);
+            }
+        }
+        let material = |m: Option<usize>| m.and_then(|i| self.materials.get(i).cloned());
+        if let [only] = order[..] {
+            return Ok(vec![MeshPart { mesh: self.mesh, material: material(only) }]);
+        }
+        let part = |m: Option<usize>| {
+            let triangles: Vec<usize> =
+                (0..self.triangle_materials.len()).filter(|&t| self.triangle_materials[t] == m).collect();
+            let mesh = submesh(&self.mesh, &triangles).expect("a part of a valid mesh is valid");
+            MeshPart { mesh, material: material(m) }
+        };
+        Ok(order.into_iter().map(part).collect())
+    }
+}
+
+/// What the material loader called by `tobj` keeps between libraries.
+struct Libraries {
+    /// The lines of the `mtllib` statements not read yet (`tobj` reads them in order).
+    lines: VecDeque<usize>,
+    /// Every library's materials, in `tobj`'s numbering.
+    materials: Vec<MaterialSource>,
+    /// The first library that failed.
+    error: Option<Error>,
+}
+
+impl Libraries {
+    /// Reads the library `name` that `file` names next, if `read` says so.
+    fn load(&mut self, file: &Path, name: &Path, read: bool) -> tobj::MTLLoadResult {
+        let line = self.lines.pop_front().unwrap_or(0);
+        if !read || self.error.is_some() {
+            return Err(tobj::LoadError::OpenFileFailed);
+        }
+        match mtl::load_library(file, line, name) {
+            Ok(library) => {
+                let dir = file.parent().unwrap_or(Path::new("")).join(name);
+                let dir = dir.parent().unwrap_or(Path::new(""));
+                self.materials.extend(library.0.iter().map(|m| mtl::convert(m, dir)));
+                Ok(library)
+            }
+            Err(e) => {
+                self.error = Some(e);
+                Err(tobj::LoadError::MaterialParseError)
+            }
+        }
+    }
 }
 
 /// Parses the OBJ text that `open` reads, afresh for each of the passes: element counts,
@@ -52,7 +134,8 @@ fn parse_from<R: BufRead>(
     open: impl Fn() -> std::io::Result<R>,
     file: &Path,
     memory_limit: u64,
-) -> Result<Mesh, Error> {
+    read_libraries: bool,
+) -> Result<Parsed, Error> {
     let fail = |failure: Failure| match failure {
         Failure::Io(e) => Error::io(file, e),
         Failure::Syntax(line, message) => Error::Syntax { file: file.into(), line, message },
@@ -71,9 +154,23 @@ fn parse_from<R: BufRead>(
     let survey = survey_faces(reader()?, total).map_err(fail)?;
     let options =
         tobj::LoadOptions { triangulate: true, ignore_points: true, ignore_lines: true, ..Default::default() };
-    let mut input = TobjInput::new(reader()?);
-    let (models, _materials) = tobj::load_obj_buf(&mut input, &options, |_| Err(tobj::LoadError::OpenFileFailed))
-        .map_err(|e| Error::Syntax { file: file.into(), line: input.line(), message: describe(e) })?;
+    let mut input = LineCounter::obj(reader()?);
+    let libraries = RefCell::new(Libraries {
+        lines: survey.library_lines.iter().copied().collect(),
+        materials: Vec::new(),
+        error: None,
+    });
+    let loaded =
+        tobj::load_obj_buf(&mut input, &options, |name| libraries.borrow_mut().load(file, name, read_libraries));
+    let Libraries { materials, error, .. } = libraries.into_inner();
+    let (models, library) =
+        loaded.map_err(|e| Error::Syntax { file: file.into(), line: input.line(), message: describe(e) })?;
+    if let Some(e) = error {
+        return Err(e);
+    }
+    if read_libraries {
+        warn_unknown_materials(file, &survey.material_uses, &library.unwrap_or_default());
+    }
     let mesh_error = |e: MeshError| mesh_error(reader(), file, e);
 
     let mut mesh = Merged::default();
@@ -87,7 +184,19 @@ fn parse_from<R: BufRead>(
     if survey.every_face_has_tex_coords {
         result = result.with_tex_coords(mesh.tex_coords, mesh.tex_coord_triangles).map_err(mesh_error)?;
     }
-    Ok(result)
+    Ok(Parsed { mesh: result, triangle_materials: mesh.materials, materials })
+}
+
+/// Warns about each `usemtl` of a material that no library defines.
+fn warn_unknown_materials(file: &Path, uses: &[(usize, String)], library: &[tobj::Material]) {
+    for (line, name) in uses {
+        if !library.iter().any(|m| &m.name == name) {
+            mtl::warn(&format!(
+                "{}:{line}: no material {name:?} in the material libraries; using the default",
+                file.display()
+            ));
+        }
+    }
 }
 
 /// Bytes read from a file at a time.
@@ -127,6 +236,21 @@ fn for_each_line<R: BufRead>(
     Ok(())
 }
 
+/// Calls `f` with the words of every line of the text file `path` that `reader` reads; its
+/// error becomes an [`Error::Syntax`] at that line.
+pub(crate) fn for_each_line_of(
+    reader: impl BufRead,
+    path: &Path,
+    mut f: impl FnMut(&[&str]) -> Result<(), String>,
+) -> Result<(), Error> {
+    for_each_line(reader, |_, line| f(&statement_words(&String::from_utf8_lossy(line)).collect::<Vec<_>>())).map_err(
+        |failure| match failure {
+            Failure::Io(e) => Error::io(path, e),
+            Failure::Syntax(line, message) => Error::Syntax { file: path.into(), line, message },
+        },
+    )
+}
+
 /// The models (`o` and `g` groups) of a file, appended into one mesh.
 #[derive(Default)]
 struct Merged {
@@ -136,12 +260,15 @@ struct Merged {
     normal_triangles: Vec<[u32; 3]>,
     tex_coords: Vec<Vec2>,
     tex_coord_triangles: Vec<[u32; 3]>,
+    /// The material of each triangle, as `tobj` numbers them.
+    materials: Vec<Option<usize>>,
 }
 
 impl Merged {
     /// Appends one of tobj's models, its indices offset past what is already there; normals
     /// and texture coordinates only when every face of the file has them.
     fn append(&mut self, m: &tobj::Mesh, survey: &Survey) {
+        self.materials.extend(std::iter::repeat_n(m.material_id, m.indices.len() / 3));
         append_indexed(&mut self.positions, &mut self.triangles, (&m.positions, 3, Vec3::from_slice), &m.indices);
         if survey.every_face_has_normals {
             append_indexed(
@@ -177,6 +304,10 @@ fn append_indexed<T>(
 struct Survey {
     every_face_has_normals: bool,
     every_face_has_tex_coords: bool,
+    /// The line of each `mtllib`.
+    library_lines: Vec<usize>,
+    /// The line and material name of each `usemtl`.
+    material_uses: Vec<(usize, String)>,
 }
 
 /// Checks every `f` statement: at least three vertices, and every index in range (OBJ
@@ -186,10 +317,16 @@ struct Survey {
 fn survey_faces(reader: impl BufRead, total: [usize; 3]) -> Result<Survey, Failure> {
     let mut seen = [0usize; 3];
     let (mut every_face_has_normals, mut every_face_has_tex_coords) = (true, true);
-    for_each_line(reader, |_, line| {
+    let (mut library_lines, mut material_uses) = (Vec::new(), Vec::new());
+    for_each_line(reader, |number, line| {
         let line = String::from_utf8_lossy(line);
         let mut words = statement_words(&line);
         match words.next() {
+            Some("mtllib") => library_lines.push(number),
+            // The name as `tobj` reads it: the rest of the line.
+            Some("usemtl") => {
+                material_uses.push((number, line.trim().split_once(' ').unwrap_or_default().1.trim().to_owned()))
+            }
             Some("v") => seen[0] += 1,
             Some("vt") => seen[1] += 1,
             Some("vn") => seen[2] += 1,
@@ -218,7 +355,7 @@ fn survey_faces(reader: impl BufRead, total: [usize; 3]) -> Result<Survey, Failu
         }
         Ok(())
     })?;
-    Ok(Survey { every_face_has_normals, every_face_has_tex_coords })
+    Ok(Survey { every_face_has_normals, every_face_has_tex_coords, library_lines, material_uses })
 }
 
 /// The most vertices a face may have. Meshes are made of triangles and quads; a polygon
@@ -335,29 +472,36 @@ fn describe(e: tobj::LoadError) -> String {
     }
 }
 
-/// What `tobj` reads: the file a line at a time, with `l` (polyline) statements turned into
-/// comments — `tobj` would fan a polyline of three or more points into triangles, and lines
-/// are not drawn — and the lines counted, to say where `tobj` stopped.
-struct TobjInput<R> {
+/// What `tobj` reads: the file a line at a time, the lines counted, to say where `tobj`
+/// stopped; for OBJ files, with `l` (polyline) statements turned into comments — `tobj`
+/// would fan a polyline of three or more points into triangles, and lines are not drawn.
+pub(crate) struct LineCounter<R> {
     inner: R,
     line: Vec<u8>,
     at: usize,
     lines: usize,
+    polylines_as_comments: bool,
 }
 
-impl<R: BufRead> TobjInput<R> {
-    fn new(inner: R) -> Self {
-        Self { inner, line: Vec::new(), at: 0, lines: 0 }
+impl<R: BufRead> LineCounter<R> {
+    /// Counts the lines of `inner` and changes nothing (for `.mtl` files).
+    pub(crate) fn new(inner: R) -> Self {
+        Self { inner, line: Vec::new(), at: 0, lines: 0, polylines_as_comments: false }
+    }
+
+    /// Counts the lines of an OBJ file and comments out its polylines.
+    fn obj(inner: R) -> Self {
+        Self { polylines_as_comments: true, ..Self::new(inner) }
     }
 
     /// The 1-based number of the last line read (the one a parse error is on: `tobj` reads a
     /// line to its end before it parses it, and no further).
-    fn line(&self) -> usize {
+    pub(crate) fn line(&self) -> usize {
         self.lines
     }
 }
 
-impl<R: BufRead> Read for TobjInput<R> {
+impl<R: BufRead> Read for LineCounter<R> {
     fn read(&mut self, buf: &mut [u8]) -> std::io::Result<usize> {
         let available = self.fill_buf()?;
         let n = available.len().min(buf.len());
@@ -367,7 +511,7 @@ impl<R: BufRead> Read for TobjInput<R> {
     }
 }
 
-impl<R: BufRead> BufRead for TobjInput<R> {
+impl<R: BufRead> BufRead for LineCounter<R> {
     fn fill_buf(&mut self) -> std::io::Result<&[u8]> {
         if self.at == self.line.len() {
             // The survey has seen every line, so none is longer than MAX_LINE_BYTES.
@@ -376,7 +520,8 @@ impl<R: BufRead> BufRead for TobjInput<R> {
             if self.inner.read_until(b'\n', &mut self.line)? > 0 {
                 self.lines += 1;
             }
-            if statement_words(&String::from_utf8_lossy(&self.line)).next() == Some("l") {
+            let polyline = || statement_words(&String::from_utf8_lossy(&self.line)).next() == Some("l");
+            if self.polylines_as_comments && polyline() {
                 let start = self.line.iter().position(|&b| b == b'l').unwrap_or(0);
                 self.line[start] = b'#';
             }

@@ -63,6 +63,6 @@ pub use render::SceneRenderer;
 pub use resolve::Encoding;
 pub use scene::{Frequency, ImageSettings, Lighting, Object, RenderSettings, Scene, ShaderKind, Visibility};
 pub use shader::{ClipVertex, Flat, Fragment, Shader, Varyings};
-pub use shading::{Material, PointLight};
+pub use shading::{DirectionalLight, Light, Material, PointLight};
 pub use state::{Clear, CullMode, DepthMode, RasterState};
 pub use transform::{Rotation, Transform};

@@ -13,7 +13,10 @@ use crate::mesh::{FlatVertex, MeshError};
 use crate::resolve::{self, Encoding};
 use crate::scene::{Frequency, Lighting, Object, Scene, ShaderKind, Visibility};
 use crate::shader::Shader;
-use crate::shading::{BlinnPhong, DepthGrey, NormalColor, PerPixel, PerTriangle, PerVertex, Spaces, Surface, Unlit};
+use crate::shading::{
+    BlinnPhong, DepthGrey, NormalColor, PerPixel, PerTriangle, PerVertex, Spaces, Surface, Unlit, Wireframe,
+    wire_vertex_buffer,
+};
 use crate::state::{Clear, RasterState};
 use crate::{Error, painter};
 
@@ -196,6 +199,13 @@ fn prepare(ctx: &Context<'_>, rasterizer: Rasterizer) -> Result<Box<dyn Frame>, 
         ShaderKind::Unlit => {
             let frequency = if frequency == Frequency::Flat { Frequency::Flat } else { Frequency::Phong };
             at_frequency(ctx, frequency, Space::View, r, |o| Unlit { color: o.material.kd })
+        }
+        // Lines have no shading frequency.
+        ShaderKind::Wireframe => {
+            let size = (ctx.scene.image.width, ctx.scene.image.height);
+            let wireframe =
+                |o: &Object| Wireframe { clip: ctx.spaces(o, Space::View).clip, size, color: o.material.kd };
+            build(ctx, r, |o| Ok(wire_vertex_buffer(&o.mesh)), wireframe)
         }
     }
 }

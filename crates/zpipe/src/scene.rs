@@ -8,7 +8,7 @@ use glam::Vec3;
 use crate::camera::Camera;
 use crate::mesh::{Mesh, NormalsMode};
 use crate::resolve::Encoding;
-use crate::shading::{Material, PointLight};
+use crate::shading::{Light, Material};
 use crate::state::CullMode;
 use crate::transform::Transform;
 
@@ -35,6 +35,8 @@ pub enum ShaderKind {
     Depth,
     /// The material's `kd`, unlit.
     Unlit,
+    /// The triangles' edges in the material's `kd`, unlit, the interiors not drawn.
+    Wireframe,
 }
 
 /// Where the surface function is evaluated.
@@ -83,7 +85,7 @@ macro_rules! named {
 }
 
 named!(Visibility { "z-buffer" => ZBuffer, "painter" => Painter });
-named!(ShaderKind { "blinn-phong" => BlinnPhong, "normal" => Normal, "depth" => Depth, "unlit" => Unlit });
+named!(ShaderKind { "blinn-phong" => BlinnPhong, "normal" => Normal, "depth" => Depth, "unlit" => Unlit, "wireframe" => Wireframe });
 named!(Frequency { "flat" => Flat, "gouraud" => Gouraud, "phong" => Phong });
 named!(Lighting { "world" => World, "games101" => Games101 });
 named!(CullMode { "none" => None, "back" => Back, "front" => Front });
@@ -178,7 +180,7 @@ pub struct Scene {
     /// How to render.
     pub render: RenderSettings,
     /// The lights.
-    pub lights: Vec<PointLight>,
+    pub lights: Vec<Light>,
     /// The objects, drawn in this order.
     pub objects: Vec<Object>,
 }
@@ -191,7 +193,7 @@ impl Scene {
             image: ImageSettings::default(),
             camera: Camera::default(),
             render: RenderSettings::default(),
-            lights: PointLight::GAMES101.to_vec(),
+            lights: Light::GAMES101.to_vec(),
             objects,
         }
     }

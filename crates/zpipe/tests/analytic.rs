@@ -7,8 +7,8 @@ use std::sync::Arc;
 
 use glam::{DVec3, Vec3};
 use zpipe::{
-    Camera, Frequency, Lighting, Material, Mesh, Object, PointLight, Rotation, Scene, SceneRenderer, ShaderKind,
-    Transform, Visibility, shapes,
+    Camera, DirectionalLight, Frequency, Lighting, Material, Mesh, Object, PointLight, Rotation, Scene, SceneRenderer,
+    ShaderKind, Transform, Visibility, shapes,
 };
 
 /// Renders `scene` with the default tiled rasterizer and returns the RGB8 image.
@@ -79,7 +79,7 @@ fn a_lambertian_plane_under_a_point_light_falls_off_as_cosine_over_distance_squa
     let mut scene = Scene::new(vec![plane]);
     (scene.image.width, scene.image.height) = size;
     scene.camera = camera;
-    scene.lights = vec![PointLight { position: Vec3::new(0.0, height, 0.0), intensity: Vec3::splat(intensity) }];
+    scene.lights = vec![PointLight { position: Vec3::new(0.0, height, 0.0), intensity: Vec3::splat(intensity) }.into()];
     scene.render.shader = ShaderKind::BlinnPhong;
     scene.render.frequency = Frequency::Phong;
     scene.render.lighting = Lighting::World;
@@ -112,6 +112,46 @@ fn a_lambertian_plane_under_a_point_light_falls_off_as_cosine_over_distance_squa
         assert!(expected < previous, "pixel ({x}, {y}) is not further out than the one before");
         previous = expected;
     }
+}
+
+#[test]
+fn a_lambertian_plane_under_a_directional_light_is_kd_i_cos_theta_everywhere() {
+    let (kd, intensity) = (0.8, Vec3::new(0.25, 0.5, 1.0));
+    // 60° off the plane's normal (+y), towards −x: cos θ = 1/2.
+    let direction = Vec3::new(3f32.sqrt() / 2.0, -0.5, 0.0);
+    let camera = Camera {
+        eye: DVec3::new(0.0, 2.0, 0.0),
+        target: DVec3::ZERO,
+        up: DVec3::NEG_Z,
+        fov_y_degrees: 90.0,
+        near: 0.1,
+        far: 10.0,
+    };
+    let plane = Object {
+        material: Material { ka: Vec3::ZERO, kd: Vec3::splat(kd), ks: Vec3::ZERO, shininess: 1.0 },
+        ..Object::new(Arc::new(shapes::plane()))
+    };
+    let mut scene = Scene::new(vec![plane]);
+    (scene.image.width, scene.image.height) = (33, 33);
+    scene.camera = camera;
+    scene.lights = vec![DirectionalLight { direction, intensity }.into()];
+    scene.render.lighting = Lighting::World;
+    let mut renderer = SceneRenderer::new(&scene).expect("a valid scene");
+    let framebuffer = renderer.render();
+    let expected = kd * intensity * 0.5;
+    let mut checked = 0;
+    for y in 0..33 {
+        for x in 0..33 {
+            let (origin, direction) = pixel_ray(&scene.camera, (33, 33), x, y);
+            let on_plane = origin - direction * (origin.y / direction.y);
+            if on_plane.x.abs() < 0.99 && on_plane.z.abs() < 0.99 {
+                let color = framebuffer.color(x, y);
+                assert!((color - expected).abs().max_element() < 1e-5, "pixel ({x}, {y}): {color} vs {expected}");
+                checked += 1;
+            }
+        }
+    }
+    assert!(checked > 250, "only {checked} pixels on the plane");
 }
 
 #[test]

@@ -119,6 +119,18 @@ impl<'a> Field<'a> {
         self.vec3(range).map(|v| v.as_vec3())
     }
 
+    /// A non-zero vector, normalised; `what` names it in the error ("axis", "direction").
+    pub(super) fn unit_vector(&self, what: &str) -> Result<DVec3> {
+        let v = self.vec3(Range::Any)?;
+        // `try_normalize` also refuses vectors so short that their length underflows.
+        v.try_normalize().ok_or_else(|| self.error(format!("expected a non-zero {what}, got {}", show_vec(v))))
+    }
+
+    /// A unit direction in `f32`.
+    pub(super) fn direction(&self) -> Result<Vec3> {
+        self.unit_vector("direction").map(|d| d.as_vec3())
+    }
+
     pub(super) fn boolean(&self) -> Result<bool> {
         self.value.as_bool().ok_or_else(|| self.type_error("true or false"))
     }

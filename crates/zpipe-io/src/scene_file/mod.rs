@@ -11,16 +11,16 @@ use std::collections::hash_map::Entry;
 use std::path::{Component, Path, PathBuf};
 use std::sync::Arc;
 
-use glam::DVec3;
+use glam::{DVec3, Vec3};
 use toml::Value;
 use zpipe::{
-    Camera, CameraError, CullMode, Encoding, Frequency, ImageSettings, Lighting, Material, Mesh, NormalsMode, Object,
-    PointLight, RenderSettings, Rotation, Scene, ShaderKind, Transform, Visibility,
+    Camera, CameraError, CullMode, DirectionalLight, Encoding, Frequency, ImageSettings, Light, Lighting, Material,
+    Mesh, NormalsMode, Object, PointLight, RenderSettings, Rotation, Scene, ShaderKind, Transform, Visibility,
 };
 
 use self::fields::{Context, Field, Range, Section, show_vec};
-use crate::Error;
-use crate::meshes::{BUILTIN_MESHES, BUILTIN_PREFIX, load_mesh_within};
+use crate::meshes::{BUILTIN_MESHES, BUILTIN_PREFIX, load_parts_within};
+use crate::{Error, MaterialSource};
 
 mod fields;
 
@@ -31,15 +31,19 @@ const IMAGE_KEYS: &[&str] = &["width", "height", "samples", "background"];
 const CAMERA_KEYS: &[&str] = &["eye", "target", "up", "fov_y", "near", "far"];
 const RENDER_KEYS: &[&str] =
     &["visibility", "shader", "frequency", "cull", "lighting", "ambient", "ambient_per_light", "output"];
-const LIGHT_KEYS: &[&str] = &["position", "intensity"];
+const LIGHT_KEYS: &[&str] = &["type", "position", "direction", "intensity"];
+/// The `type` of a `[[light]]`.
+const LIGHT_TYPES: &[(&str, LightType)] = &[("point", LightType::Point), ("directional", LightType::Directional)];
 const OBJECT_KEYS: &[&str] = &["mesh", "scale", "rotate", "translate", "normals", "material"];
 const ROTATE_KEYS: &[&str] = &["axis", "degrees"];
 const MATERIAL_KEYS: &[&str] = &["ka", "kd", "ks", "shininess"];
 
 /// The largest image side, the pipeline's limit.
 const MAX_SIZE: u32 = zpipe::fixed::MAX_IMAGE_SIZE;
-/// The most lights a scene may have, as in the reference.
-const MAX_LIGHTS: usize = 16;
+/// The most lights a scene may have. Every light costs every shaded pixel a few dozen
+/// operations, so this is far more than a useful scene has; the llvmpipe reference renderer
+/// takes at most 16.
+pub const MAX_LIGHTS: usize = 256;
 /// The key path of the document itself.
 const TOP: &str = "top level";
 
@@ -57,6 +61,15 @@ pub fn load_scene(path: &Path) -> Result<Scene> {
 /// # Errors
 /// As [`load_scene`], and [`Error::Mesh`] for a mesh over the limit.
 pub fn load_scene_within(path: &Path, memory_limit: u64) -> Result<Scene> {
+    load_scene_with_sources(path, memory_limit).map(|loaded| loaded.scene)
+}
+
+/// [`load_scene_within`], also returning what the mesh files say about each object's
+/// material and textures.
+///
+/// # Errors
+/// As [`load_scene_within`].
+pub fn load_scene_with_sources(path: &Path, memory_limit: u64) -> Result<LoadedScene> {
     let text = std::fs::read_to_string(path).map_err(|e| Error::io(path, e))?;
     parse(&text, path, path.parent().unwrap_or(Path::new(".")), memory_limit)
 }
@@ -68,11 +81,11 @@ pub fn load_scene_within(path: &Path, memory_limit: u64) -> Result<Scene> {
 /// [`Error::Syntax`] for invalid TOML, [`Error::Scene`] for a value that is missing, unknown,
 /// of the wrong type or out of range, and whatever [`crate::load_mesh`] reports for a mesh.
 pub fn parse_scene(text: &str, file: &Path, base_dir: &Path) -> Result<Scene> {
-    parse(text, file, base_dir, u64::MAX)
+    parse(text, file, base_dir, u64::MAX).map(|loaded| loaded.scene)
 }
 
 /// [`parse_scene`] with a memory limit for its mesh files.
-fn parse(text: &str, file: &Path, base_dir: &Path, memory_limit: u64) -> Result<Scene> {
+fn parse(text: &str, file: &Path, base_dir: &Path, memory_limit: u64) -> Result<LoadedScene> {
     let doc = Value::Table(text.parse().map_err(|e| syntax_error(text, file, &e))?);
     let cx = Context { file, base_dir };
     let top = Field { cx: &cx, path: TOP.into(), value: &doc }.table(TOP_KEYS)?;
@@ -84,8 +97,9 @@ fn parse(text: &str, file: &Path, base_dir: &Path, memory_limit: u64) -> Result<
     if let Some(lights) = lights(&top)? {
         scene.lights = lights;
     }
-    scene.objects = load_meshes(objects(&top)?, base_dir, memory_limit)?;
-    Ok(scene)
+    let loaded = load_meshes(objects(&top)?, base_dir, memory_limit)?;
+    scene.objects = loaded.objects;
+    Ok(LoadedScene { scene, sources: loaded.sources })
 }
 
 /// A TOML syntax error at the line its span starts on, without toml's source excerpt.
@@ -156,18 +170,48 @@ fn render(s: &Section, d: RenderSettings) -> Result<RenderSettings> {
 }
 
 /// The `[[light]]` tables, `None` without a `light` key (so the defaults stay).
-fn lights(top: &Section) -> Result<Option<Vec<PointLight>>> {
+fn lights(top: &Section) -> Result<Option<Vec<Light>>> {
     let Some(tables) = top.tables("light", LIGHT_KEYS, MAX_LIGHTS)? else { return Ok(None) };
-    // Each key defaults separately, to the first GAMES101 light.
-    let d = PointLight::GAMES101[0];
-    let light = |s: &Section| {
-        Ok(PointLight {
-            position: s.read("position", d.position, |f| f.vec3_f32(Range::Any))?,
-            intensity: s.read("intensity", d.intensity, |f| f.vec3_f32(Range::NonNegative))?,
-        })
-    };
     tables.iter().map(light).collect::<Result<_>>().map(Some)
 }
+
+#[derive(Clone, Copy, PartialEq, Eq)]
+enum LightType {
+    Point,
+    Directional,
+}
+
+/// One `[[light]]`. Each key defaults separately: a point light to the first GAMES101 light,
+/// a directional light to [`DEFAULT_DIRECTIONAL`].
+fn light(s: &Section) -> Result<Light> {
+    let kind = s.read("type", LightType::Point, |f| f.choice(LIGHT_TYPES))?;
+    let (wrong, name) = match kind {
+        LightType::Point => ("direction", "point"),
+        LightType::Directional => ("position", "directional"),
+    };
+    if s.field(wrong).is_some() {
+        return Err(s.cx.error(s.key_path(wrong), format!("a {name} light has no {wrong}")));
+    }
+    Ok(match kind {
+        LightType::Point => {
+            let d = PointLight::GAMES101[0];
+            Light::Point(PointLight {
+                position: s.read("position", d.position, |f| f.vec3_f32(Range::Any))?,
+                intensity: s.read("intensity", d.intensity, |f| f.vec3_f32(Range::NonNegative))?,
+            })
+        }
+        LightType::Directional => {
+            let d = DEFAULT_DIRECTIONAL;
+            Light::Directional(DirectionalLight {
+                direction: s.read("direction", d.direction, |f| f.direction())?,
+                intensity: s.read("intensity", d.intensity, |f| f.vec3_f32(Range::NonNegative))?,
+            })
+        }
+    })
+}
+
+/// A directional light's defaults: white, shining straight down.
+const DEFAULT_DIRECTIONAL: DirectionalLight = DirectionalLight { direction: Vec3::NEG_Y, intensity: Vec3::ONE };
 
 /// Where an object's mesh comes from, and what makes two objects share it.
 struct MeshSource {
@@ -186,7 +230,28 @@ struct ObjectSpec {
     mesh: MeshSource,
     transform: Transform,
     normals: NormalsMode,
-    material: Material,
+    material: MaterialKeys,
+}
+
+/// The `[object.material]` keys a scene gives; each overrides the mesh file's value.
+#[derive(Clone, Copy, Default)]
+struct MaterialKeys {
+    ka: Option<Vec3>,
+    kd: Option<Vec3>,
+    ks: Option<Vec3>,
+    shininess: Option<f32>,
+}
+
+impl MaterialKeys {
+    /// `base` (the mesh file's material, or the default) with the scene's keys over it.
+    fn over(self, base: Material) -> Material {
+        Material {
+            ka: self.ka.unwrap_or(base.ka),
+            kd: self.kd.unwrap_or(base.kd),
+            ks: self.ks.unwrap_or(base.ks),
+            shininess: self.shininess.unwrap_or(base.shininess),
+        }
+    }
 }
 
 fn objects(top: &Section) -> Result<Vec<ObjectSpec>> {
@@ -230,24 +295,19 @@ fn scale(f: &Field) -> Result<DVec3> {
 
 fn rotation(s: &Section) -> Result<Rotation> {
     let d = Rotation::NONE;
-    let axis = |f: &Field| {
-        let axis = f.vec3(Range::Any)?;
-        // `try_normalize` also refuses axes so short that their length underflows.
-        axis.try_normalize().ok_or_else(|| f.error(format!("expected a non-zero axis, got {}", show_vec(axis))))
-    };
     Ok(Rotation {
-        axis: s.read("axis", d.axis, axis)?,
+        axis: s.read("axis", d.axis, |f| f.unit_vector("axis"))?,
         degrees: s.read("degrees", d.degrees, |f| f.number(Range::Any))?,
     })
 }
 
-fn material(s: &Section) -> Result<Material> {
-    let d = Material::default();
-    Ok(Material {
-        ka: s.read("ka", d.ka, |f| f.vec3_f32(Range::NonNegative))?,
-        kd: s.read("kd", d.kd, |f| f.vec3_f32(Range::NonNegative))?,
-        ks: s.read("ks", d.ks, |f| f.vec3_f32(Range::NonNegative))?,
-        shininess: s.read("shininess", d.shininess, |f| f.number_f32(Range::Positive))?,
+fn material(s: &Section) -> Result<MaterialKeys> {
+    let color = |f: &Field| f.vec3_f32(Range::NonNegative).map(Some);
+    Ok(MaterialKeys {
+        ka: s.read("ka", None, color)?,
+        kd: s.read("kd", None, color)?,
+        ks: s.read("ks", None, color)?,
+        shininess: s.read("shininess", None, |f| f.number_f32(Range::Positive).map(Some))?,
     })
 }
 
@@ -297,19 +357,47 @@ fn normalize(path: &Path) -> PathBuf {
     out
 }
 
-/// Loads each mesh once and gives the objects that name it the same `Arc`.
-fn load_meshes(specs: Vec<ObjectSpec>, base_dir: &Path, memory_limit: u64) -> Result<Vec<Object>> {
-    let mut loaded: HashMap<MeshKey, Arc<Mesh>> = HashMap::new();
-    let object = |spec: ObjectSpec| {
-        let mesh = match loaded.entry(spec.mesh.key) {
+/// Loads each mesh once and gives the objects that name it the same `Arc`s. An object whose
+/// mesh file has several materials becomes one object per material, with the same transform.
+fn load_meshes(specs: Vec<ObjectSpec>, base_dir: &Path, memory_limit: u64) -> Result<Loaded> {
+    type Parts = Arc<Vec<(Arc<Mesh>, Option<MaterialSource>)>>;
+    let mut loaded: HashMap<MeshKey, Parts> = HashMap::new();
+    let mut result = Loaded::default();
+    for spec in specs {
+        let parts = match loaded.entry(spec.mesh.key) {
             Entry::Occupied(entry) => Arc::clone(entry.get()),
             Entry::Vacant(entry) => {
-                Arc::clone(entry.insert(Arc::new(load_mesh_within(&spec.mesh.spec, base_dir, memory_limit)?)))
+                let parts = load_parts_within(&spec.mesh.spec, base_dir, memory_limit)?;
+                let parts = parts.into_iter().map(|p| (Arc::new(p.mesh), p.material)).collect();
+                Arc::clone(entry.insert(Arc::new(parts)))
             }
         };
-        Ok(Object { mesh, transform: spec.transform, normals: spec.normals, material: spec.material })
-    };
-    specs.into_iter().map(object).collect()
+        for (mesh, source) in parts.iter() {
+            let base = source.as_ref().map_or_else(Material::default, |s| s.material);
+            let material = spec.material.over(base);
+            let object = Object { mesh: Arc::clone(mesh), transform: spec.transform, normals: spec.normals, material };
+            result.objects.push(object);
+            result.sources.push(source.clone());
+        }
+    }
+    Ok(result)
+}
+
+/// The objects of a scene and, for each, what its mesh file says about its surface.
+#[derive(Default)]
+struct Loaded {
+    objects: Vec<Object>,
+    sources: Vec<Option<MaterialSource>>,
+}
+
+/// A scene file read, with what its mesh files say about materials and textures.
+#[derive(Clone, Debug, PartialEq)]
+pub struct LoadedScene {
+    /// The scene, each object's material already the file's with the scene's keys over it.
+    pub scene: Scene,
+    /// For each of `scene.objects`, the material its mesh file gives (with the textures it
+    /// names, not loaded), `None` for a built-in or a file without materials.
+    pub sources: Vec<Option<MaterialSource>>,
 }
 
 #[cfg(test)]

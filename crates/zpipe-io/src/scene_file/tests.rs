@@ -78,6 +78,11 @@ intensity = [4, 5, 6]
 [[light]]
 intensity = [7, 8, 9]
 
+[[light]]
+type = "directional"
+direction = [0, 0, -2]
+intensity = [0.5, 0.25, 1]
+
 [[object]]
 mesh = "builtin:sphere"
 scale = [1, 2, 3]
@@ -123,8 +128,9 @@ fn a_full_file_sets_every_value() {
     };
     assert_eq!(scene.render, render);
     let lights = [
-        PointLight { position: Vec3::new(1.0, 2.0, 3.0), intensity: Vec3::new(4.0, 5.0, 6.0) },
-        PointLight { position: Vec3::splat(20.0), intensity: Vec3::new(7.0, 8.0, 9.0) },
+        Light::Point(PointLight { position: Vec3::new(1.0, 2.0, 3.0), intensity: Vec3::new(4.0, 5.0, 6.0) }),
+        Light::Point(PointLight { position: Vec3::splat(20.0), intensity: Vec3::new(7.0, 8.0, 9.0) }),
+        Light::Directional(DirectionalLight { direction: Vec3::NEG_Z, intensity: Vec3::new(0.5, 0.25, 1.0) }),
     ];
     assert_eq!(scene.lights, lights, "each key of a light defaults separately");
 
@@ -153,7 +159,7 @@ fn a_minimal_file_gives_the_defaults() {
     let expected = Scene::new(vec![Object::new(builtin("cube"))]);
     let scene = parse(CUBE).unwrap();
     assert_eq!(scene, expected);
-    assert_eq!(scene.lights, PointLight::GAMES101);
+    assert_eq!(scene.lights, Light::GAMES101);
     assert_eq!(scene.objects[0].transform, Transform::default());
     // Empty tables are as good as absent ones.
     let empty = format!("[image]\n[camera]\n[render]\n{CUBE}rotate = {{}}\n[object.material]\n");
@@ -253,7 +259,7 @@ fn unknown_keys_and_tables_list_the_allowed_keys() {
             "[render]: unknown key \"shadows\" (allowed: visibility, shader, frequency, cull, lighting, \
              ambient, ambient_per_light, output)",
         ),
-        ("[[light]]\ncolor = 1", "[[light]] #1: unknown key \"color\" (allowed: position, intensity)"),
+        ("[[light]]\ncolor = 1", "[[light]] #1: unknown key \"color\" (allowed: type, position, direction, intensity)"),
         (
             &format!("{obj}\ncolor = 1"),
             "[[object]] #1: unknown key \"color\" (allowed: mesh, scale, rotate, translate, normals, material)",
@@ -291,7 +297,7 @@ fn wrong_types_say_what_was_found() {
         ("[render]\ncull = 1", "[render].cull: expected one of \"none\", \"back\", \"front\", got an integer (1)"),
         (
             "[render]\nshader = \"phong\"",
-            "[render].shader: expected one of \"blinn-phong\", \"normal\", \"depth\", \"unlit\", got \"phong\"",
+            "[render].shader: expected one of \"blinn-phong\", \"normal\", \"depth\", \"unlit\", \"wireframe\", got \"phong\"",
         ),
         (
             "[render]\nvisibility = \"painters\"",
@@ -414,11 +420,11 @@ fn the_camera_must_see_something() {
 }
 
 #[test]
-fn lights_are_an_array_of_at_most_16_tables() {
-    let sixteen = "[[light]]\n".repeat(16);
-    assert_eq!(parse(&format!("{sixteen}{CUBE}")).unwrap().lights.len(), 16);
+fn lights_are_an_array_of_at_most_256_tables() {
+    let most = "[[light]]\n".repeat(MAX_LIGHTS);
+    assert_eq!(parse(&format!("{most}{CUBE}")).unwrap().lights.len(), MAX_LIGHTS);
     check_errors(&[
-        (&format!("{sixteen}[[light]]"), "[[light]]: expected at most 16 tables, got 17"),
+        (&format!("{most}[[light]]"), "[[light]]: expected at most 256 tables, got 257"),
         ("[light]\nposition = [0, 0, 0]", "[[light]]: write [[light]] (an array of tables), not [light]"),
         ("light = 3", "[[light]]: expected an array of tables, got an integer (3)"),
         ("light = [1]", "[[light]] #1: expected a table, got an integer (1)"),
@@ -445,5 +451,23 @@ fn every_object_names_an_existing_mesh() {
             "[[object]]\nmesh = \"builtin:teapot\"",
             "[[object]] #1.mesh: no such built-in mesh \"builtin:teapot\" (built-ins: cube, sphere, plane, spot)",
         ),
+    ]);
+}
+
+#[test]
+fn a_directional_light_defaults_to_white_from_above_and_has_no_position() {
+    let scene = parse(&format!("[[light]]\ntype = \"directional\"\n{CUBE}")).unwrap();
+    assert_eq!(scene.lights, [Light::Directional(DirectionalLight { direction: Vec3::NEG_Y, intensity: Vec3::ONE })]);
+    check_errors(&[
+        (
+            "[[light]]\ntype = \"directional\"\nposition = [0, 0, 1]",
+            "[[light]] #1.position: a directional light has no position",
+        ),
+        ("[[light]]\ndirection = [0, 0, 1]", "[[light]] #1.direction: a point light has no direction"),
+        (
+            "[[light]]\ntype = \"directional\"\ndirection = [0, 0, 0]",
+            "[[light]] #1.direction: expected a non-zero direction, got [0, 0, 0]",
+        ),
+        ("[[light]]\ntype = \"spot\"", "[[light]] #1.type: expected one of \"point\", \"directional\", got \"spot\""),
     ]);
 }

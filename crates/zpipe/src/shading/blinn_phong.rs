@@ -1,5 +1,6 @@
 //! Blinn-Phong reflection: ambient + Lambertian diffuse + half-vector specular, with the
-//! `I / r²` falloff of a point light (GAMES101 lecture 7).
+//! `I / r²` falloff of a point light (GAMES101 lecture 7) and the constant `I` of a
+//! directional light.
 
 use glam::Vec3;
 
@@ -21,6 +22,55 @@ impl PointLight {
         Self { position: Vec3::new(20.0, 20.0, 20.0), intensity: Vec3::splat(500.0) },
         Self { position: Vec3::new(-20.0, 20.0, 0.0), intensity: Vec3::splat(500.0) },
     ];
+}
+
+/// A directional light: parallel rays without falloff, like the sun.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct DirectionalLight {
+    /// The unit direction the light travels in, from the light towards the scene (glTF's and
+    /// most engines' convention), in the shading space.
+    pub direction: Vec3,
+    /// Intensity per RGB channel received by a surface facing the light, at any distance.
+    pub intensity: Vec3,
+}
+
+/// A light source of any kind.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Light {
+    /// Light from a point, falling off as `I / r²`.
+    Point(PointLight),
+    /// Light from one direction, constant.
+    Directional(DirectionalLight),
+}
+
+impl From<PointLight> for Light {
+    fn from(light: PointLight) -> Self {
+        Self::Point(light)
+    }
+}
+
+impl From<DirectionalLight> for Light {
+    fn from(light: DirectionalLight) -> Self {
+        Self::Directional(light)
+    }
+}
+
+impl Light {
+    /// The two point lights of GAMES101 assignment 3.
+    pub const GAMES101: [Self; 2] = [Self::Point(PointLight::GAMES101[0]), Self::Point(PointLight::GAMES101[1])];
+
+    /// The unit vector from `p` towards the light and the intensity that arrives at `p`.
+    #[inline]
+    fn arriving<R: Real>(&self, p: V3<R>) -> (V3<R>, V3<R>) {
+        match self {
+            Self::Point(light) => {
+                let r = V3::splat(light.position) - p;
+                // Intensity falls off with the square of the distance.
+                (r.normalize(), V3::splat(light.intensity).scale(R::splat(1.0) / r.dot(r)))
+            }
+            Self::Directional(light) => (V3::splat(-light.direction), V3::splat(light.intensity)),
+        }
+    }
 }
 
 /// Reflection coefficients.
@@ -54,7 +104,7 @@ pub struct BlinnPhong {
     /// The surface's coefficients.
     pub material: Material,
     /// The lights.
-    pub lights: Vec<PointLight>,
+    pub lights: Vec<Light>,
     /// Where the viewer is.
     pub viewer: Vec3,
     /// Ambient intensity `Ia`.
@@ -71,11 +121,8 @@ impl Surface for BlinnPhong {
         let (kd, ks, shininess) = (V3::splat(m.kd), V3::splat(m.ks), R::splat(m.shininess));
         let v = (V3::splat(self.viewer) - p).normalize();
         for light in &self.lights {
-            let r = V3::splat(light.position) - p;
-            let l = r.normalize();
+            let (l, received) = light.arriving(p);
             let h = (v + l).normalize();
-            // Intensity falls off with the square of the distance.
-            let received = V3::splat(light.intensity).scale(R::splat(1.0) / r.dot(r));
             if self.ambient_per_light {
                 color = color + ambient;
             }
@@ -93,7 +140,7 @@ mod tests {
     fn lambert_only(lights: Vec<PointLight>, ambient_per_light: bool) -> BlinnPhong {
         BlinnPhong {
             material: Material { ka: Vec3::splat(0.1), kd: Vec3::splat(0.5), ks: Vec3::ZERO, shininess: 1.0 },
-            lights,
+            lights: lights.into_iter().map(Light::from).collect(),
             viewer: Vec3::new(0.0, 0.0, 10.0),
             ambient: Vec3::ONE,
             ambient_per_light,
@@ -131,5 +178,31 @@ mod tests {
         assert!((s.shade_one(Vec3::ZERO, Vec3::Z) - Vec3::ONE).length() < 1e-6);
         let off = Vec3::new(0.3, 0.0, 1.0).normalize();
         assert!(s.shade_one(Vec3::ZERO, off).x < 0.02);
+    }
+
+    #[test]
+    fn a_directional_light_gives_kd_i_cos_theta_at_any_distance() {
+        let sun = DirectionalLight { direction: -Vec3::Z, intensity: Vec3::new(0.2, 0.4, 0.8) };
+        let s = BlinnPhong { lights: vec![sun.into()], ..lambert_only(vec![], false) };
+        for p in [Vec3::ZERO, Vec3::new(100.0, -3.0, -1e4)] {
+            assert!((s.shade_one(p, Vec3::Z) - (Vec3::splat(0.1) + 0.5 * sun.intensity)).length() < 1e-6);
+        }
+        // cos 60° = 1/2 of the diffuse term; a surface facing away gets ambient only.
+        let n = Vec3::new(0.0, 3f32.sqrt() / 2.0, 0.5);
+        assert!((s.shade_one(Vec3::ZERO, n) - (Vec3::splat(0.1) + 0.25 * sun.intensity)).length() < 1e-6);
+        assert_eq!(s.shade_one(Vec3::ZERO, -Vec3::Z), Vec3::splat(0.1));
+    }
+
+    #[test]
+    fn a_directional_highlight_peaks_on_the_mirror_direction() {
+        let sun = DirectionalLight { direction: Vec3::new(-1.0, 0.0, -1.0).normalize(), intensity: Vec3::ONE };
+        let s = BlinnPhong {
+            material: Material { ka: Vec3::ZERO, kd: Vec3::ZERO, ks: Vec3::ONE, shininess: 200.0 },
+            lights: vec![sun.into()],
+            viewer: Vec3::new(-1e6, 0.0, 1e6),
+            ..lambert_only(vec![], false)
+        };
+        assert!((s.shade_one(Vec3::ZERO, Vec3::Z) - Vec3::ONE).length() < 1e-4);
+        assert!(s.shade_one(Vec3::ZERO, Vec3::new(0.3, 0.0, 1.0).normalize()).x < 0.01);
     }
 }

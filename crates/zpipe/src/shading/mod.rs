@@ -16,12 +16,14 @@
 mod blinn_phong;
 mod debug;
 pub mod real;
+mod wireframe;
 
 use glam::{Mat3, Mat4, Vec3};
 use wide::f32x8;
 
-pub use blinn_phong::{BlinnPhong, Material, PointLight};
+pub use blinn_phong::{BlinnPhong, DirectionalLight, Light, Material, PointLight};
 pub use debug::{DepthGrey, NormalColor, Unlit};
+pub use wireframe::{EDGE_WIDTH, WireVertex, Wireframe, wire_vertex_buffer};
 
 use self::real::{LANES, Real, V3};
 use crate::mesh::{FlatVertex, Vertex};
