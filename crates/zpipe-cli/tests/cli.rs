@@ -257,3 +257,30 @@ fn a_mesh_over_the_memory_limit_is_refused_before_it_is_loaded() {
     let out = sandbox.run(&["render", "grid.obj", "--memory-limit", "64MiB", "-o", "a.png"]);
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
 }
+
+#[test]
+fn a_glb_renders_through_its_own_camera_and_aspect_ratio() {
+    let sandbox = Sandbox::new();
+    let glb = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../zpipe-io/tests/data/gltf/quad.glb");
+    let out = sandbox.run(&["render", &glb.to_string_lossy(), "-o", "out.png"]);
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(out.status.success(), "{stderr}");
+    // The camera's aspect ratio 1.5 at the default height of 700.
+    assert!(stderr.contains("(1050×700, 2 triangles"), "{stderr}");
+    assert!(stderr.contains("warning: light 2 is a spot light"), "{stderr}");
+}
+
+#[test]
+fn a_missing_material_library_is_one_warning_naming_the_mtllib_line() {
+    let sandbox = Sandbox::new();
+    sandbox.write("m.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nmtllib gone.mtl\nusemtl red\nf 1 2 3\n");
+    let out = sandbox.run(&["render", "m.obj", "-o", "out.png"]);
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(out.status.success(), "{stderr}");
+    let warnings: Vec<&str> = stderr.lines().filter(|l| l.contains("warning")).collect();
+    assert_eq!(
+        warnings,
+        ["zpipe: warning: m.obj:4: material library \"gone.mtl\" not found; using the default material"]
+    );
+    assert!(sandbox.path("out.png").exists());
+}

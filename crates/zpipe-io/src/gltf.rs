@@ -62,21 +62,45 @@ const FAR_MARGIN: f64 = 2.0;
 pub fn load(path: &Path) -> Result<GltfScene, Error> {
     let bytes = std::fs::read(path).map_err(|e| Error::io(path, e))?;
     let fail = |message: String| Error::Mesh { file: path.into(), message };
+    check_glb_length(&bytes).map_err(fail)?;
     let gltf = ::gltf::Gltf::from_slice(&bytes).map_err(|e| fail(format!("not a valid glTF file: {e}")))?;
     let dir = path.parent().unwrap_or(Path::new(""));
     let buffers = read_buffers(&gltf, dir).map_err(fail)?;
     check_accessors(&gltf.document, &buffers).map_err(fail)?;
     let scene = gltf.document.default_scene().or_else(|| gltf.document.scenes().next());
     let scene = scene.ok_or_else(|| fail("no scene".into()))?;
-    let mut walk = Walk { buffers: &buffers, dir, parts: Vec::new(), camera: None, lights: Vec::new() };
+    let mut walk = Walk { buffers: &buffers, dir, parts: Vec::new(), skipped: 0, camera: None, lights: Vec::new() };
     for node in scene.nodes() {
         walk.node(&node, DMat4::IDENTITY, 0).map_err(fail)?;
     }
+    let skipped = match walk.skipped {
+        0 => String::new(),
+        n => format!("{n} primitives of points or lines skipped; only triangles are drawn"),
+    };
     if walk.parts.is_empty() {
-        return Err(fail("no triangles (no mesh primitive of the scene is made of triangles)".into()));
+        let why = if skipped.is_empty() { "the scene has no mesh".into() } else { skipped };
+        return Err(fail(format!("no triangles ({why})")));
+    }
+    if !skipped.is_empty() {
+        warn(&format!("{}: {skipped}", path.display()));
     }
     let camera = walk.camera.map(|camera| finish_camera(camera, &walk.parts)).transpose().map_err(fail)?;
     Ok(GltfScene { parts: walk.parts, camera, lights: walk.lights })
+}
+
+/// The first bytes of a GLB file, and where its header says how long the file is.
+const GLB_MAGIC: &[u8; 4] = b"glTF";
+const GLB_LENGTH_FIELD: std::ops::Range<usize> = 8..12;
+
+/// Refuses a GLB file shorter than its header says, with both lengths (the `gltf` crate only
+/// says it "could not completely read the object").
+fn check_glb_length(bytes: &[u8]) -> Result<(), String> {
+    let (Some(magic), Some(field)) = (bytes.get(..4), bytes.get(GLB_LENGTH_FIELD)) else { return Ok(()) };
+    let declared = u32::from_le_bytes(field.try_into().expect("4 bytes")) as usize;
+    if magic == GLB_MAGIC && declared > bytes.len() {
+        return Err(format!("truncated GLB: its header says {declared} bytes, the file has {}", bytes.len()));
+    }
+    Ok(())
 }
 
 /// Every buffer's bytes: the GLB's binary chunk, a data URI, or a file next to the glTF.
@@ -140,6 +164,8 @@ struct Walk<'a> {
     buffers: &'a [Vec<u8>],
     dir: &'a Path,
     parts: Vec<MeshPart>,
+    /// Primitives of points or lines, not drawn.
+    skipped: usize,
     /// The first camera, its `zfar` and its aspect ratio.
     camera: Option<(Camera, Option<f64>, Option<f64>)>,
     lights: Vec<Light>,
@@ -155,8 +181,9 @@ impl Walk<'_> {
         if let Some(mesh) = node.mesh() {
             for primitive in mesh.primitives() {
                 let what = format!("mesh {} primitive {}", mesh.index(), primitive.index());
-                if let Some(part) = self.primitive(&primitive, world).map_err(|e| format!("{what}: {e}"))? {
-                    self.parts.push(part);
+                match self.primitive(&primitive, world).map_err(|e| format!("{what}: {e}"))? {
+                    Some(part) => self.parts.push(part),
+                    None => self.skipped += 1,
                 }
             }
         }
@@ -172,7 +199,7 @@ impl Walk<'_> {
         Ok(())
     }
 
-    /// A primitive as a part in world space; `None` (with a warning) for points and lines.
+    /// A primitive as a part in world space; `None` for points and lines.
     fn primitive(&self, primitive: &::gltf::Primitive, world: DMat4) -> Result<Option<MeshPart>, String> {
         let reader = primitive.reader(|buffer| self.buffers.get(buffer.index()).map(Vec::as_slice));
         let positions: Vec<Vec3> = match reader.read_positions() {
@@ -183,10 +210,7 @@ impl Walk<'_> {
             Some(indices) => indices.into_u32().collect(),
             None => (0..positions.len() as u32).collect(),
         };
-        let Some(mut triangles) = triangles(primitive.mode(), &indices) else {
-            warn(&format!("skipping a primitive of {:?} (only triangles are drawn)", primitive.mode()));
-            return Ok(None);
-        };
+        let Some(mut triangles) = triangles(primitive.mode(), &indices) else { return Ok(None) };
         if world.determinant() < 0.0 {
             triangles.iter_mut().for_each(|t| t.swap(1, 2));
         }

@@ -62,22 +62,19 @@ pub(crate) fn warn(message: &str) {
 pub(crate) type Library = (Vec<tobj::Material>, HashMap<String, usize>);
 
 /// Reads the library `name` that line `line` of `obj` names (resolved against `obj`'s
-/// folder): a missing file is a warning and no materials; a malformed one is an error.
-pub(crate) fn load_library(obj: &Path, line: usize, name: &Path) -> Result<Library, Error> {
+/// folder): a missing file is a warning and `None`; a malformed one is an error.
+pub(crate) fn load_library(obj: &Path, line: usize, name: &Path) -> Result<Option<Library>, Error> {
     let path = obj.parent().unwrap_or(Path::new("")).join(name);
     let open = || File::open(&path).map(BufReader::new);
     if !path.is_file() {
         let shown = name.display();
         warn(&format!("{}:{line}: material library {shown:?} not found; using the default material", obj.display()));
-        return Ok((Vec::new(), HashMap::new()));
+        return Ok(None);
     }
     check_statements(open().map_err(|e| Error::io(&path, e))?, &path)?;
     let mut input = LineCounter::new(open().map_err(|e| Error::io(&path, e))?);
-    tobj::load_mtl_buf(&mut input).map_err(|e| Error::Syntax {
-        file: path.clone(),
-        line: input.line(),
-        message: describe(e),
-    })
+    let library = tobj::load_mtl_buf(&mut input);
+    library.map(Some).map_err(|e| Error::Syntax { file: path.clone(), line: input.line(), message: describe(e) })
 }
 
 /// Checks the colours and exponents zpipe reads: `Ka`, `Kd`, `Ks`, `Ke` take three finite
@@ -103,7 +100,7 @@ fn describe(e: tobj::LoadError) -> String {
     match e {
         tobj::LoadError::ReadError => "not a text file (invalid UTF-8)".into(),
         tobj::LoadError::InvalidObjectName => "newmtl without a name".into(),
-        tobj::LoadError::MaterialParseError => "bad material statement (a number or a file name is missing)".into(),
+        tobj::LoadError::MaterialParseError => "bad material statement (expected a number or a file name)".into(),
         other => other.to_string(),
     }
 }

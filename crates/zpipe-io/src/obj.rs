@@ -104,6 +104,8 @@ struct Libraries {
     materials: Vec<MaterialSource>,
     /// The first library that failed.
     error: Option<Error>,
+    /// Whether a library was not found (then its materials' `usemtl`s are not warned about).
+    missing: bool,
 }
 
 impl Libraries {
@@ -114,7 +116,11 @@ impl Libraries {
             return Err(tobj::LoadError::OpenFileFailed);
         }
         match mtl::load_library(file, line, name) {
-            Ok(library) => {
+            Ok(None) => {
+                self.missing = true;
+                Err(tobj::LoadError::OpenFileFailed)
+            }
+            Ok(Some(library)) => {
                 let dir = file.parent().unwrap_or(Path::new("")).join(name);
                 let dir = dir.parent().unwrap_or(Path::new(""));
                 self.materials.extend(library.0.iter().map(|m| mtl::convert(m, dir)));
@@ -159,16 +165,17 @@ fn parse_from<R: BufRead>(
         lines: survey.library_lines.iter().copied().collect(),
         materials: Vec::new(),
         error: None,
+        missing: false,
     });
     let loaded =
         tobj::load_obj_buf(&mut input, &options, |name| libraries.borrow_mut().load(file, name, read_libraries));
-    let Libraries { materials, error, .. } = libraries.into_inner();
+    let Libraries { materials, error, missing, .. } = libraries.into_inner();
     let (models, library) =
         loaded.map_err(|e| Error::Syntax { file: file.into(), line: input.line(), message: describe(e) })?;
     if let Some(e) = error {
         return Err(e);
     }
-    if read_libraries {
+    if read_libraries && !missing {
         warn_unknown_materials(file, &survey.material_uses, &library.unwrap_or_default());
     }
     let mesh_error = |e: MeshError| mesh_error(reader(), file, e);
