@@ -1,0 +1,95 @@
+//! `examples/games101/a1` and `a2`: each scene must render exactly as the image next to it
+//! (checked by eye when blessed: `ZPIPE_BLESS=1 cargo test --release --test games101_a1_a2`),
+//! and show what the assignment asks.
+
+mod common;
+
+use std::path::{Path, PathBuf};
+
+use common::{Image, keep, read, render};
+use glam::DVec3;
+
+fn example(name: &str) -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../../examples/games101").join(name)
+}
+
+/// Renders `examples/games101/NAME.toml` and compares it with `NAME.png` there.
+fn check(name: &str) -> Image {
+    let (actual, _) = render(&example(&format!("{name}.toml")));
+    let expected_path = example(&format!("{name}.png"));
+    if std::env::var_os("ZPIPE_BLESS").is_some() {
+        zpipe_io::image::write_png(&expected_path, actual.width, actual.height, &actual.rgb).unwrap();
+    }
+    let expected = read(&expected_path);
+    if actual != expected {
+        let kept = keep("games101", &name.replace('/', "_"), &actual);
+        panic!("{name} differs from {}; actual image: {}", expected_path.display(), kept.display());
+    }
+    actual
+}
+
+/// The pixels that are not black.
+fn lit(image: &Image) -> Vec<(u32, u32)> {
+    let w = image.width as usize;
+    (0..image.rgb.len() / 3)
+        .filter(|&i| image.rgb[3 * i..3 * i + 3] != [0, 0, 0])
+        .map(|i| ((i % w) as u32, (i / w) as u32))
+        .collect()
+}
+
+/// The A1 triangle's corners as the scene places them, in pixels (x right, y down).
+fn projected_corners(scene_name: &str) -> [(f64, f64); 3] {
+    let scene = zpipe_io::load_scene(&example(&format!("{scene_name}.toml"))).unwrap();
+    let object = &scene.objects[0];
+    let (w, h) = (f64::from(scene.image.width), f64::from(scene.image.height));
+    let mvp = scene.camera.projection(w / h) * scene.camera.view() * object.transform.matrix();
+    [0, 1, 2].map(|i| {
+        let p = mvp * object.mesh.positions()[i].as_dvec3().extend(1.0);
+        ((p.x / p.w + 1.0) / 2.0 * w, (1.0 - p.y / p.w) / 2.0 * h)
+    })
+}
+
+fn distance_to_segment((x, y): (f64, f64), a: (f64, f64), b: (f64, f64)) -> f64 {
+    let (p, a, b) = (DVec3::new(x, y, 0.0), DVec3::new(a.0, a.1, 0.0), DVec3::new(b.0, b.1, 0.0));
+    let t = ((p - a).dot(b - a) / (b - a).length_squared()).clamp(0.0, 1.0);
+    (a + (b - a) * t).distance(p)
+}
+
+/// Every lit pixel is on an edge, and the edges are drawn without gaps: about one pixel per
+/// pixel of length.
+fn assert_wireframe(image: &Image, corners: [(f64, f64); 3]) {
+    let edges = [(corners[0], corners[1]), (corners[1], corners[2]), (corners[2], corners[0])];
+    let pixels = lit(image);
+    for &(x, y) in &pixels {
+        let centre = (f64::from(x) + 0.5, f64::from(y) + 0.5);
+        let d = edges.iter().map(|&(a, b)| distance_to_segment(centre, a, b)).fold(f64::INFINITY, f64::min);
+        assert!(d < 1.5, "pixel ({x}, {y}) is {d} px from every edge");
+    }
+    let perimeter: f64 = edges.iter().map(|&(a, b)| ((a.0 - b.0).powi(2) + (a.1 - b.1).powi(2)).sqrt()).sum();
+    let ratio = pixels.len() as f64 / perimeter;
+    assert!((0.9..1.6).contains(&ratio), "{} pixels for a perimeter of {perimeter} px", pixels.len());
+}
+
+#[test]
+fn a1_rotation_about_z_is_a_white_wireframe() {
+    let image = check("a1/rotate_z");
+    assert!(lit(&image).iter().all(|&(x, y)| image.rgb[3 * (y * image.width + x) as usize] == 255));
+    assert_wireframe(&image, projected_corners("a1/rotate_z"));
+}
+
+#[test]
+fn a1_rodrigues_rotation_about_any_axis() {
+    let image = check("a1/rodrigues");
+    assert_wireframe(&image, projected_corners("a1/rodrigues"));
+}
+
+#[test]
+fn a2_the_green_triangle_is_in_front_of_the_blue_one() {
+    let image = check("a2/two_triangles");
+    let colours: std::collections::BTreeSet<[u8; 3]> = image.rgb.chunks_exact(3).map(|p| [p[0], p[1], p[2]]).collect();
+    assert_eq!(colours, [[0, 0, 0], [185, 217, 238], [217, 238, 185]].into_iter().collect());
+    // Where both cover the pixel, as the assignment's image shows: (420, 300) is inside both.
+    let at = |x: u32, y: u32| &image.rgb[3 * (y * image.width + x) as usize..][..3];
+    assert_eq!(at(420, 300), [217, 238, 185]);
+    assert_eq!(at(600, 380), [185, 217, 238]);
+}

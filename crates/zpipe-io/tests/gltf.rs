@@ -1,0 +1,112 @@
+//! glTF loading: the node hierarchy, materials, the camera and the lights of the small files
+//! in `tests/data/gltf` (written by `make.py` there), and the same from `.gltf` and `.glb`.
+
+use std::path::{Path, PathBuf};
+
+use glam::{DVec3, Vec2, Vec3};
+use zpipe::{DirectionalLight, Light, PointLight};
+use zpipe_io::TextureSource;
+use zpipe_io::gltf::{GltfScene, load};
+
+fn data(name: &str) -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/gltf").join(name)
+}
+
+fn near(a: Vec3, b: Vec3) -> bool {
+    (a - b).abs().max_element() < 1e-6
+}
+
+/// The corners of triangle `t` of the only part.
+fn corners(scene: &GltfScene, t: usize) -> [Vec3; 3] {
+    let mesh = &scene.parts[0].mesh;
+    mesh.triangles()[t].map(|i| mesh.positions()[i as usize])
+}
+
+#[test]
+fn the_hierarchy_places_the_mesh_in_world_space() {
+    let scene = load(&data("quad.gltf")).unwrap();
+    assert_eq!(scene.parts.len(), 1);
+    let mesh = &scene.parts[0].mesh;
+    // (-0.5, -0.5, 0) scaled by 2, rotated 90° about z, then moved by the parent to z = -1.
+    assert!(near(mesh.positions()[0], Vec3::new(1.0, -1.0, -1.0)), "{}", mesh.positions()[0]);
+    assert!(near(mesh.positions()[2], Vec3::new(-1.0, 1.0, -1.0)), "{}", mesh.positions()[2]);
+    assert!(mesh.normals().iter().all(|&n| near(n, Vec3::Z)));
+    // glTF's v points down; zpipe's (OBJ's) up.
+    assert_eq!(mesh.tex_coords()[0], Vec2::new(0.0, 0.0));
+    assert_eq!(mesh.tex_coords()[2], Vec2::new(1.0, 1.0));
+    let [a, b, c] = corners(&scene, 0);
+    assert!((b - a).cross(c - a).z > 0.0, "counter-clockwise seen from +z");
+}
+
+#[test]
+fn the_material_is_blinn_phong_from_the_base_colour_and_roughness() {
+    let scene = load(&data("quad.gltf")).unwrap();
+    let source = scene.parts[0].material.as_ref().unwrap();
+    assert_eq!(source.material.kd, Vec3::new(1.0, 0.0, 0.0));
+    // Roughness 0.5: ks = 0.5, exponent 2/α² − 2 with α = 0.25.
+    assert_eq!(source.material.ks, Vec3::splat(0.5));
+    assert_eq!(source.material.shininess, 30.0);
+    assert_eq!(source.kd_texture, None);
+}
+
+#[test]
+fn the_camera_and_lights_come_from_their_nodes() {
+    let scene = load(&data("quad.gltf")).unwrap();
+    let camera = scene.camera.unwrap();
+    assert_eq!(camera.aspect_ratio, Some(1.5));
+    let c = camera.camera;
+    assert_eq!((c.eye, c.target, c.up), (DVec3::new(0.0, 0.0, 5.0), DVec3::new(0.0, 0.0, 4.0), DVec3::Y));
+    assert!((c.fov_y_degrees - 60.0).abs() < 1e-4 && c.near == 0.5 && c.far == 50.0, "{c:?}");
+    let [Light::Directional(sun), Light::Point(point), Light::Point(spot)] = scene.lights[..] else {
+        panic!("{:?}", scene.lights)
+    };
+    assert!(near(sun.direction, Vec3::NEG_Y), "{sun:?}");
+    assert_eq!(sun, DirectionalLight { direction: sun.direction, intensity: Vec3::new(2.0, 1.0, 0.5) });
+    assert_eq!(point, PointLight { position: Vec3::new(1.0, 2.0, 3.0), intensity: Vec3::splat(30.0) });
+    assert_eq!(spot.position, Vec3::new(0.0, 3.0, 0.0));
+}
+
+#[test]
+fn glb_and_gltf_give_the_same_scene() {
+    assert_eq!(load(&data("quad.glb")).unwrap(), load(&data("quad.gltf")).unwrap());
+}
+
+/// `quad.gltf` with `from` replaced by `to`, loaded from a temporary folder.
+fn edited(from: &str, to: &str) -> Result<GltfScene, zpipe_io::Error> {
+    let text = std::fs::read_to_string(data("quad.gltf")).unwrap();
+    assert!(text.contains(from), "{from}");
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("edited.gltf");
+    std::fs::write(&path, text.replace(from, to)).unwrap();
+    load(&path)
+}
+
+#[test]
+fn a_mirroring_transform_keeps_the_triangles_front_facing() {
+    let scene = edited("\"scale\": [\n    2,\n    2,\n    2\n   ]", "\"scale\": [-2, 2, 2]").unwrap();
+    let [a, b, c] = corners(&scene, 0);
+    assert!((b - a).cross(c - a).z > 0.0, "the winding follows the mirror");
+}
+
+#[test]
+fn textures_are_kept_as_paths_or_bytes() {
+    let material = "\"materials\": [\n  {\n   \"pbrMetallicRoughness\": {";
+    let with_textures = "\"textures\": [{\"source\": 0}, {\"source\": 1}],
+        \"images\": [{\"uri\": \"spot.png\"}, {\"uri\": \"data:image/png;base64,AAEC\", \"mimeType\": \"image/png\"}],
+        \"materials\": [{\"normalTexture\": {\"index\": 1}, \"pbrMetallicRoughness\": {\"baseColorTexture\": {\"index\": 0},";
+    let scene = edited(material, with_textures).unwrap();
+    let source = scene.parts[0].material.as_ref().unwrap();
+    let Some(TextureSource::File(path)) = &source.kd_texture else { panic!("{source:?}") };
+    assert_eq!(path.file_name().unwrap(), "spot.png");
+    let Some(TextureSource::Bytes { data, mime_type }) = &source.normal_texture else { panic!("{source:?}") };
+    assert_eq!((&data[..], mime_type.as_deref()), (&[0u8, 1, 2][..], Some("image/png")));
+}
+
+#[test]
+fn bad_indices_and_nodes_are_errors_naming_the_file() {
+    let error = |from: &str, to: &str| edited(from, to).unwrap_err().to_string();
+    let short = error("\"byteLength\": 12\n  }\n ],", "\"byteLength\": 12000\n  }\n ],");
+    assert!(short.ends_with("edited.gltf: buffer view 3 reaches past the end of its buffer"), "{short}");
+    let camera = error("\"znear\": 0.5", "\"znear\": 60");
+    assert!(camera.contains("edited.gltf: camera:"), "{camera}");
+}
