@@ -4,13 +4,22 @@
 
 mod common;
 
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 
-use common::{Image, keep, read, render};
+use common::{Image, assert_every_scene_is_tested, data_dir, keep, read, render};
 use glam::DVec3;
 
+/// The examples' folder, from this crate's `tests`.
+const EXAMPLES: &str = "../../../examples/games101";
+
 fn example(name: &str) -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("../../examples/games101").join(name)
+    data_dir(EXAMPLES).join(name)
+}
+
+#[test]
+fn every_a1_and_a2_scene_has_a_test() {
+    assert_every_scene_is_tested(&format!("{EXAMPLES}/a1"), &["rotate_z", "rodrigues"]);
+    assert_every_scene_is_tested(&format!("{EXAMPLES}/a2"), &["two_triangles"]);
 }
 
 /// Renders `examples/games101/NAME.toml` and compares it with `NAME.png` there.
