@@ -49,4 +49,6 @@ goldens!(
     sphere_inside_near_plane,
     strips_zbuffer,
     strips_painter,
+    cow_lights,
+    gltf_quad,
 );

@@ -8,8 +8,8 @@ use std::sync::Arc;
 use common::{ClipTriangle, Rng, bit_difference, draw_tagged, render_tagged};
 use glam::{DVec3, Vec3, Vec4};
 use zpipe::{
-    CullMode, Encoding, Framebuffer, Frequency, Mesh, Object, Pipeline, RasterState, Rasterizer, Scene, SceneRenderer,
-    Transform, Visibility, shapes,
+    CullMode, DirectionalLight, Encoding, Framebuffer, Frequency, Mesh, Object, Pipeline, PointLight, RasterState,
+    Rasterizer, Scene, SceneRenderer, ShaderKind, Transform, Visibility, shapes,
 };
 
 const THREAD_COUNTS: [usize; 3] = [1, 2, 7];
@@ -60,6 +60,20 @@ fn scenes() -> Vec<(&'static str, Scene)> {
             }),
         ),
         ("random pile, z-buffer", scene(pile.clone(), |_| {})),
+        (
+            "random pile, wireframe",
+            scene(pile.clone(), |s| {
+                s.render.shader = ShaderKind::Wireframe;
+            }),
+        ),
+        (
+            "sphere, a directional and a coloured point light",
+            scene(sphere_object(), |s| {
+                let sun = DirectionalLight { direction: Vec3::new(1.0, -1.0, -1.0).normalize(), intensity: Vec3::ONE };
+                let red = PointLight { position: Vec3::new(-5.0, 0.0, 5.0), intensity: Vec3::new(40.0, 0.0, 0.0) };
+                s.lights = vec![sun.into(), red.into()];
+            }),
+        ),
         (
             "random pile and sphere, painter, flat",
             scene(pile, |s| {
