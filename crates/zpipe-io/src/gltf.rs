@@ -44,8 +44,7 @@ pub struct GltfCamera {
     pub aspect_ratio: Option<f64>,
 }
 
-/// Nodes nested deeper than this are refused (glTF forbids cycles; this stops a file that
-/// has one from recursing without end).
+/// Nodes nested deeper than this are refused, so that a hostile file cannot exhaust the stack.
 const MAX_DEPTH: usize = 256;
 
 /// How far behind the farthest point of the scene the far plane of a camera without `zfar`
@@ -63,7 +62,11 @@ pub fn load(path: &Path) -> Result<GltfScene, Error> {
     let bytes = std::fs::read(path).map_err(|e| Error::io(path, e))?;
     let fail = |message: String| Error::Mesh { file: path.into(), message };
     check_glb_length(&bytes).map_err(fail)?;
-    let gltf = ::gltf::Gltf::from_slice(&bytes).map_err(|e| fail(format!("not a valid glTF file: {e}")))?;
+    let invalid = |e: ::gltf::Error| fail(format!("not a valid glTF file: {e}"));
+    let unchecked = ::gltf::Gltf::from_slice_without_validation(&bytes).map_err(invalid)?;
+    let json = unchecked.document.into_json();
+    check_positions_exist(&json).map_err(fail)?;
+    let gltf = ::gltf::Gltf { document: ::gltf::Document::from_json(json).map_err(invalid)?, blob: unchecked.blob };
     let dir = path.parent().unwrap_or(Path::new(""));
     let buffers = read_buffers(&gltf, dir).map_err(fail)?;
     check_accessors(&gltf.document, &buffers).map_err(fail)?;
@@ -71,7 +74,7 @@ pub fn load(path: &Path) -> Result<GltfScene, Error> {
     let scene = scene.ok_or_else(|| fail("no scene".into()))?;
     let mut walk = Walk { buffers: &buffers, dir, parts: Vec::new(), skipped: 0, camera: None, lights: Vec::new() };
     for node in scene.nodes() {
-        walk.node(&node, DMat4::IDENTITY, 0).map_err(fail)?;
+        walk.node(&node, DMat4::IDENTITY, &mut Vec::new()).map_err(fail)?;
     }
     let skipped = match walk.skipped {
         0 => String::new(),
@@ -99,6 +102,20 @@ fn check_glb_length(bytes: &[u8]) -> Result<(), String> {
     let declared = u32::from_le_bytes(field.try_into().expect("4 bytes")) as usize;
     if magic == GLB_MAGIC && declared > bytes.len() {
         return Err(format!("truncated GLB: its header says {declared} bytes, the file has {}", bytes.len()));
+    }
+    Ok(())
+}
+
+/// Checks that every primitive's `POSITION` accessor exists: the `gltf` crate's validation
+/// looks it up without checking (and panics) before it checks the indices.
+fn check_positions_exist(json: &::gltf::json::Root) -> Result<(), String> {
+    let positions = ::gltf::json::validation::Checked::Valid(::gltf::Semantic::Positions);
+    for (m, mesh) in json.meshes.iter().enumerate() {
+        for (p, primitive) in mesh.primitives.iter().enumerate() {
+            if primitive.attributes.get(&positions).is_some_and(|a| a.value() >= json.accessors.len()) {
+                return Err(format!("mesh {m} primitive {p}: the POSITION accessor does not exist"));
+            }
+        }
     }
     Ok(())
 }
@@ -172,9 +189,13 @@ struct Walk<'a> {
 }
 
 impl Walk<'_> {
-    fn node(&mut self, node: &::gltf::Node, parent: DMat4, depth: usize) -> Result<(), String> {
-        if depth > MAX_DEPTH {
-            return Err(format!("nodes nested more than {MAX_DEPTH} deep (a cycle?)"));
+    /// Walks `node` and its children; `ancestors` are the nodes above it.
+    fn node(&mut self, node: &::gltf::Node, parent: DMat4, ancestors: &mut Vec<usize>) -> Result<(), String> {
+        if ancestors.contains(&node.index()) {
+            return Err(format!("node {} is its own ancestor (glTF forbids cycles)", node.index()));
+        }
+        if ancestors.len() > MAX_DEPTH {
+            return Err(format!("nodes nested more than {MAX_DEPTH} deep"));
         }
         let local = glam::Mat4::from_cols_array_2d(&node.transform().matrix()).as_dmat4();
         let world = parent * local;
@@ -193,14 +214,17 @@ impl Walk<'_> {
         if let Some(light) = node.light() {
             self.lights.push(light_at(&light, world));
         }
+        ancestors.push(node.index());
         for child in node.children() {
-            self.node(&child, world, depth + 1)?;
+            self.node(&child, world, ancestors)?;
         }
+        ancestors.pop();
         Ok(())
     }
 
     /// A primitive as a part in world space; `None` for points and lines.
     fn primitive(&self, primitive: &::gltf::Primitive, world: DMat4) -> Result<Option<MeshPart>, String> {
+        check_attributes(primitive)?;
         let reader = primitive.reader(|buffer| self.buffers.get(buffer.index()).map(Vec::as_slice));
         let positions: Vec<Vec3> = match reader.read_positions() {
             Some(p) => p.map(|p| world.transform_point3(DVec3::from(p.map(f64::from))).as_vec3()).collect(),
@@ -294,6 +318,26 @@ impl Walk<'_> {
         };
         self.camera = Some((camera, p.zfar().map(f64::from), p.aspect_ratio().map(f64::from)));
     }
+}
+
+/// Checks that the accessors zpipe reads have the types glTF allows for them (the `gltf`
+/// crate's reader assumes it and panics on, say, float indices).
+fn check_attributes(primitive: &::gltf::Primitive) -> Result<(), String> {
+    use ::gltf::Semantic;
+    use ::gltf::accessor::{DataType as T, Dimensions as D};
+    let check = |what: &str, accessor: Option<::gltf::Accessor>, dimensions: D, types: &[T]| match accessor {
+        Some(a) if a.dimensions() != dimensions || !types.contains(&a.data_type()) => Err(format!(
+            "{what} accessor {} is {:?} of {:?}; expected {dimensions:?} of {types:?}",
+            a.index(),
+            a.dimensions(),
+            a.data_type()
+        )),
+        _ => Ok(()),
+    };
+    check("the indices'", primitive.indices(), D::Scalar, &[T::U8, T::U16, T::U32])?;
+    check("the POSITION", primitive.get(&Semantic::Positions), D::Vec3, &[T::F32])?;
+    check("the NORMAL", primitive.get(&Semantic::Normals), D::Vec3, &[T::F32])?;
+    check("the TEXCOORD_0", primitive.get(&Semantic::TexCoords(0)), D::Vec2, &[T::F32, T::U8, T::U16])
 }
 
 /// The Blinn-Phong exponents a roughness maps to: from a rough (1) to a mirror-like (0) surface.

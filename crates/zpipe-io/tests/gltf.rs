@@ -110,3 +110,34 @@ fn bad_indices_and_nodes_are_errors_naming_the_file() {
     let camera = error("\"znear\": 0.5", "\"znear\": 60");
     assert!(camera.contains("edited.gltf: camera:"), "{camera}");
 }
+
+#[test]
+fn a_damaged_glb_is_an_error_or_a_scene_never_a_panic() {
+    let original = std::fs::read(data("quad.glb")).unwrap();
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("damaged.glb");
+    let mut outcomes = [0usize; 2];
+    for i in 0..original.len() {
+        for value in [0x00, 0xff, original[i] ^ 0x20] {
+            let mut bytes = original.clone();
+            bytes[i] = value;
+            std::fs::write(&path, &bytes).unwrap();
+            let result = std::panic::catch_unwind(|| load(&path).is_ok());
+            let ok = result.unwrap_or_else(|_| panic!("byte {i} set to {value:#x} panics"));
+            outcomes[usize::from(ok)] += 1;
+        }
+    }
+    assert!(outcomes[0] > 0 && outcomes[1] > 0, "{outcomes:?}");
+}
+
+#[test]
+fn wrongly_typed_accessors_and_cycles_are_errors() {
+    let error = |from: &str, to: &str| edited(from, to).unwrap_err().to_string();
+    let indices = error("\"indices\": 3", "\"indices\": 0");
+    assert!(
+        indices.ends_with("the indices' accessor 0 is Vec3 of F32; expected Scalar of [U8, U16, U32]"),
+        "{indices}"
+    );
+    let cycle = error("\"mesh\": 0,", "\"mesh\": 0, \"children\": [0],");
+    assert!(cycle.ends_with("node 0 is its own ancestor (glTF forbids cycles)"), "{cycle}");
+}
