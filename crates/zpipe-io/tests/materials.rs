@@ -102,3 +102,21 @@ fn the_scene_s_material_keys_override_the_library_key_by_key() {
     assert_eq!(at(1.5, -2.5), [0, 0, 255]);
     assert_eq!(at(-2.5, 1.5), [148, 121, 92]);
 }
+
+#[test]
+fn a_damaged_library_is_an_error_or_materials_never_a_panic() {
+    let dir = tempfile::tempdir().unwrap();
+    write_files(dir.path());
+    let mut outcomes = [0usize; 2];
+    for i in 0..LIBRARY.len() {
+        for replacement in ["\n", " ", "x", "-", "é", ""] {
+            let mut bytes = LIBRARY.as_bytes().to_vec();
+            bytes.splice(i..=i, replacement.bytes());
+            std::fs::write(dir.path().join("lib/two.mtl"), &bytes).unwrap();
+            let result = std::panic::catch_unwind(|| load_parts_within("m.obj", dir.path(), u64::MAX).is_ok());
+            let ok = result.unwrap_or_else(|_| panic!("byte {i} replaced by {replacement:?} panics"));
+            outcomes[usize::from(ok)] += 1;
+        }
+    }
+    assert!(outcomes[0] > 0 && outcomes[1] > 0, "{outcomes:?}");
+}
