@@ -249,7 +249,7 @@ fn a_mesh_over_the_memory_limit_is_refused_before_it_is_loaded() {
     sandbox.write("grid.obj", &grid);
     assert_eq!(
         runtime_error(&sandbox, &["grid.obj", "--memory-limit", "1MiB"]),
-        "grid.obj: 20000 triangles need about 8.6 MiB loaded and drawn, over the memory limit of 1.0 MiB"
+        "grid.obj: 20000 triangles need about 10.0 MiB loaded and drawn, over the memory limit of 1.0 MiB"
     );
     sandbox.write("grid.toml", "[[object]]\nmesh = \"grid.obj\"\n");
     let message = runtime_error(&sandbox, &["grid.toml", "--memory-limit", "1MiB"]);

@@ -11,8 +11,9 @@ use std::mem::size_of;
 use glam::Vec3;
 
 use crate::mesh::{FlatVertex, Vertex};
-use crate::scene::{Frequency, Scene};
+use crate::scene::{Frequency, Scene, ShaderKind};
 use crate::setup::{ScreenVertex, Source, TriangleSetup};
+use crate::shading::WireVertex;
 
 /// Bytes per framebuffer pixel: linear RGB colour, depth and visibility.
 pub const FRAMEBUFFER_BYTES_PER_PIXEL: u64 = (size_of::<Vec3>() + size_of::<f32>() + size_of::<u32>()) as u64;
@@ -20,8 +21,16 @@ pub const FRAMEBUFFER_BYTES_PER_PIXEL: u64 = (size_of::<Vec3>() + size_of::<f32>
 /// Bytes per pixel of the 8-bit RGB output.
 pub const OUTPUT_BYTES_PER_PIXEL: u64 = 3;
 
-/// Bytes a shaded, stored vertex takes at most (clip position, varyings, screen vertex).
-const SHADED_VERTEX_BYTES: u64 = (16 + 2 * size_of::<Vec3>() + size_of::<ScreenVertex>()) as u64;
+/// Bytes a shaded, stored vertex takes with `varyings` bytes of varyings (clip position,
+/// varyings, screen vertex).
+const fn shaded_vertex_bytes(varyings: usize) -> u64 {
+    (16 + varyings + size_of::<ScreenVertex>()) as u64
+}
+
+/// The varyings of the built-in shaders: at most two vectors (position and normal), and the
+/// wireframe's three edge lines.
+const SURFACE_VARYINGS: usize = 2 * size_of::<Vec3>();
+const WIRE_VARYINGS: usize = 3 * size_of::<Vec3>();
 
 /// Bytes per triangle after setup: coverage, the source of its interpolants, a bin entry
 /// (most triangles fall in one tile) and a painter's-order entry.
@@ -29,8 +38,9 @@ const TRIANGLE_BYTES: u64 =
     (size_of::<TriangleSetup>() + size_of::<Source>() + size_of::<u32>() + 2 * size_of::<u32>()) as u64;
 
 /// The most the pipeline needs per triangle of a mesh, whatever it is drawn with: three
-/// stored flat-shading vertices and the triangle's set-up, bin and order entries.
-pub const MAX_BYTES_PER_TRIANGLE: u64 = 3 * (size_of::<FlatVertex>() as u64 + SHADED_VERTEX_BYTES) + TRIANGLE_BYTES;
+/// stored wireframe vertices (the largest) and the triangle's set-up, bin and order entries.
+pub const MAX_BYTES_PER_TRIANGLE: u64 =
+    3 * (size_of::<WireVertex>() as u64 + shaded_vertex_bytes(WIRE_VARYINGS)) + TRIANGLE_BYTES;
 
 /// A byte count for people: `5.8 GiB`, `512 B`.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -64,10 +74,13 @@ impl MemoryEstimate {
     pub fn of(scene: &Scene) -> Self {
         let pixels = u64::from(scene.image.width) * u64::from(scene.image.height) * u64::from(scene.image.samples);
         let image = pixels * (FRAMEBUFFER_BYTES_PER_PIXEL + OUTPUT_BYTES_PER_PIXEL);
-        let flat = scene.render.frequency == Frequency::Flat;
-        // At worst three vertices per triangle (face normals, flat shading), each stored.
-        let vertex = if flat { size_of::<FlatVertex>() } else { size_of::<Vertex>() } as u64;
-        let per_triangle = 3 * (vertex + SHADED_VERTEX_BYTES) + TRIANGLE_BYTES;
+        // At worst three vertices per triangle (face normals, flat shading, wireframe), each stored.
+        let (vertex, varyings) = match (scene.render.shader, scene.render.frequency) {
+            (ShaderKind::Wireframe, _) => (size_of::<WireVertex>(), WIRE_VARYINGS),
+            (_, Frequency::Flat) => (size_of::<FlatVertex>(), SURFACE_VARYINGS),
+            _ => (size_of::<Vertex>(), SURFACE_VARYINGS),
+        };
+        let per_triangle = 3 * (vertex as u64 + shaded_vertex_bytes(varyings)) + TRIANGLE_BYTES;
         debug_assert!(per_triangle <= MAX_BYTES_PER_TRIANGLE);
         let geometry = scene.objects.iter().map(|o| o.mesh.triangles().len() as u64 * per_triangle).sum();
         Self { image, geometry }
@@ -93,5 +106,18 @@ mod tests {
         (scene.image.width, scene.image.height) = (1920, 1080);
         assert_eq!(MemoryEstimate::of(&scene).image, 1920 * 1080 * 23);
         assert!(MemoryEstimate::of(&scene).geometry > 0);
+    }
+
+    #[test]
+    fn no_shader_needs_more_than_the_maximum_per_triangle() {
+        let mut scene = Scene::new(vec![Object::new(Arc::new(shapes::cube()))]);
+        for &(_, shader) in ShaderKind::NAMES {
+            for &(_, frequency) in Frequency::NAMES {
+                (scene.render.shader, scene.render.frequency) = (shader, frequency);
+                assert!(MemoryEstimate::of(&scene).geometry <= 12 * MAX_BYTES_PER_TRIANGLE);
+            }
+        }
+        scene.render.shader = ShaderKind::Wireframe;
+        assert_eq!(MemoryEstimate::of(&scene).geometry, 12 * MAX_BYTES_PER_TRIANGLE, "the wireframe is the largest");
     }
 }
