@@ -23,7 +23,15 @@ pub fn scene(args: &RenderArgs) -> Result<Scene, Error> {
         Some(path) if path.extension().is_some_and(|e| e.eq_ignore_ascii_case("toml")) => {
             load_scene_within(path, args.memory_limit)?
         }
-        Some(path) if zpipe_io::meshes::is_gltf(path) => gltf_scene(path)?,
+        Some(path) if zpipe_io::meshes::is_gltf(path) => {
+            let (mut scene, aspect) = gltf_scene(path)?;
+            // The camera's aspect ratio decides the width, from the height given or the default.
+            if let (Some(aspect), None) = (aspect, args.width) {
+                let height = args.height.unwrap_or(scene.image.height);
+                scene.image.width = ((f64::from(height) * aspect).round() as u32).clamp(1, MAX_IMAGE_SIZE);
+            }
+            scene
+        }
         Some(mesh) => fitted_mesh_scene(mesh, args.memory_limit)?,
     };
     apply_overrides(&mut scene, args);
@@ -39,24 +47,23 @@ fn fitted_mesh_scene(mesh: &Path, memory_limit: u64) -> Result<Scene, Error> {
 }
 
 /// A glTF file as it says: with its camera, or fitted like any mesh without one; with its
-/// lights, or the default lights placed as they would be around a fitted mesh.
-fn gltf_scene(path: &Path) -> Result<Scene, Error> {
+/// lights, or the default lights placed as they would be around a fitted mesh. Also the
+/// camera's aspect ratio, when it has one.
+fn gltf_scene(path: &Path) -> Result<(Scene, Option<f64>), Error> {
     let gltf = zpipe_io::gltf::load(path)?;
     let fit = Fit::of(&gltf.parts);
     let transform = if gltf.camera.is_some() { Transform::default() } else { fit.transform() };
     let mut scene = Scene::new(objects(gltf.parts, transform));
+    let aspect = gltf.camera.and_then(|camera| camera.aspect_ratio);
     if let Some(camera) = gltf.camera {
         scene.camera = camera.camera;
-        if let Some(aspect) = camera.aspect_ratio {
-            scene.image.width = ((f64::from(scene.image.height) * aspect).round() as u32).clamp(1, MAX_IMAGE_SIZE);
-        }
         // The default lights, where they would be relative to the fitted mesh.
         scene.lights = scene.lights.iter().map(|light| fit.unfit(*light)).collect();
     }
     if !gltf.lights.is_empty() {
         scene.lights = gltf.lights;
     }
-    Ok(scene)
+    Ok((scene, aspect))
 }
 
 /// One object per part, all with `transform`, each with its file's material (or the default).

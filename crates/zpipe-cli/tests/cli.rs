@@ -268,6 +268,8 @@ fn a_glb_renders_through_its_own_camera_and_aspect_ratio() {
     // The camera's aspect ratio 1.5 at the default height of 700.
     assert!(stderr.contains("(1050×700, 2 triangles"), "{stderr}");
     assert!(stderr.contains("warning: light 2 is a spot light"), "{stderr}");
+    let out = sandbox.run(&["render", &glb.to_string_lossy(), "-o", "out.png", "--height", "100"]);
+    assert!(String::from_utf8_lossy(&out.stderr).contains("(150×100, 2 triangles"), "the width follows the height");
 }
 
 #[test]
