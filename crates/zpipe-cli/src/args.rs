@@ -4,7 +4,7 @@ use std::path::PathBuf;
 
 use clap::{Args, Parser, Subcommand};
 use zpipe::fixed::MAX_IMAGE_SIZE;
-use zpipe::{CullMode, Frequency, ShaderKind, Visibility};
+use zpipe::{Antialias, CullMode, Frequency, ShaderKind, Visibility};
 
 /// A fast, correct software graphics pipeline: z-buffer, Blinn-Phong, flat / Gouraud / Phong.
 ///
@@ -23,6 +23,36 @@ pub struct Cli {
 pub enum Command {
     /// Render a scene file or a mesh to a PNG.
     Render(RenderArgs),
+    /// Show a scene file or a mesh in a window (X11), moved with the mouse and keyboard.
+    View(ViewArgs),
+}
+
+/// `zpipe view`.
+#[derive(Debug, Args)]
+pub struct ViewArgs {
+    /// A scene file (.toml), a mesh (.obj, or builtin:cube|sphere|plane|spot), or nothing for
+    /// the built-in default scene, as for `zpipe render`.
+    pub input: Option<PathBuf>,
+
+    /// Initial window width (default: the scene's image width).
+    #[arg(long, value_parser = clap::value_parser!(u32).range(1..=i64::from(MAX_IMAGE_SIZE)))]
+    pub width: Option<u32>,
+
+    /// Initial window height (default: the scene's image height).
+    #[arg(long, value_parser = clap::value_parser!(u32).range(1..=i64::from(MAX_IMAGE_SIZE)))]
+    pub height: Option<u32>,
+
+    /// Where S writes the screenshot PNG (overwritten by each press).
+    #[arg(long, default_value = "zpipe-view.png")]
+    pub screenshot: PathBuf,
+
+    /// Where P writes the scene file of the current view (overwritten by each press).
+    #[arg(long, default_value = "zpipe-view.toml")]
+    pub save_scene: PathBuf,
+
+    /// Refuse a mesh file whose estimated memory is above this (as for `zpipe render`).
+    #[arg(long, default_value = DEFAULT_MEMORY_LIMIT, value_parser = memory_size)]
+    pub memory_limit: u64,
 }
 
 /// `zpipe render`.
@@ -44,6 +74,15 @@ pub struct RenderArgs {
     /// Image height in pixels (overrides the scene).
     #[arg(long, value_parser = clap::value_parser!(u32).range(1..=i64::from(MAX_IMAGE_SIZE)))]
     pub height: Option<u32>,
+
+    /// Coverage samples per pixel: 1, 2, 4, 8 or 16 (overrides the scene).
+    #[arg(long, value_parser = ["1", "2", "4", "8", "16"])]
+    pub samples: Option<String>,
+
+    /// How pixels with several samples are shaded: "msaa" (once per pixel and triangle) or
+    /// "ssaa" (every sample) (overrides the scene).
+    #[arg(long, value_parser = names(Antialias::NAMES))]
+    pub antialias: Option<String>,
 
     /// Surface shader (overrides the scene).
     #[arg(long, value_parser = names(ShaderKind::NAMES))]

@@ -5,8 +5,10 @@ use std::sync::Arc;
 
 use glam::DVec3;
 use zpipe::fixed::MAX_IMAGE_SIZE;
-use zpipe::{CullMode, Frequency, Light, Material, Object, PointLight, Scene, ShaderKind, Transform, Visibility};
-use zpipe_io::{Error, MeshPart, default_scene, load_parts_within, load_scene_within};
+use zpipe::{
+    Antialias, CullMode, Frequency, Light, Material, Object, PointLight, Scene, ShaderKind, Transform, Visibility,
+};
+use zpipe_io::{Error, MeshPart, default_scene, is_gltf, load_parts_within, load_scene_within};
 
 use crate::args::RenderArgs;
 
@@ -18,24 +20,32 @@ const FIT_RADIUS: f64 = 3.0;
 /// The scene the arguments describe, with the flags' overrides applied; a mesh file that
 /// alone would exceed `--memory-limit` is refused before it is loaded.
 pub fn scene(args: &RenderArgs) -> Result<Scene, Error> {
-    let mut scene = match &args.input {
-        None => default_scene(),
-        Some(path) if path.extension().is_some_and(|e| e.eq_ignore_ascii_case("toml")) => {
-            load_scene_within(path, args.memory_limit)?
-        }
-        Some(path) if zpipe_io::meshes::is_gltf(path) => {
-            let (mut scene, aspect) = gltf_scene(path)?;
-            // The camera's aspect ratio decides the width, from the height given or the default.
-            if let (Some(aspect), None) = (aspect, args.width) {
-                let height = args.height.unwrap_or(scene.image.height);
-                scene.image.width = ((f64::from(height) * aspect).round() as u32).clamp(1, MAX_IMAGE_SIZE);
-            }
-            scene
-        }
-        Some(mesh) => fitted_mesh_scene(mesh, args.memory_limit)?,
-    };
+    let mut scene = load(args.input.as_deref(), args.memory_limit)?;
+    // A glTF camera's aspect ratio (the image's, as loaded) decides the width from --height.
+    if let (Some(path), Some(height), None) = (&args.input, args.height, args.width)
+        && is_gltf(path)
+    {
+        let aspect = f64::from(scene.image.width) / f64::from(scene.image.height);
+        scene.image.width = ((f64::from(height) * aspect).round() as u32).clamp(1, MAX_IMAGE_SIZE);
+    }
     apply_overrides(&mut scene, args);
     Ok(scene)
+}
+
+/// The scene a command line input names: the default scene, a scene file, a glTF file (with
+/// its camera and lights, if it has them), or a mesh fitted to the default camera.
+pub fn load(input: Option<&Path>, memory_limit: u64) -> Result<Scene, Error> {
+    match input {
+        None => Ok(default_scene()),
+        Some(path) if is_scene_file(path) => load_scene_within(path, memory_limit),
+        Some(path) if is_gltf(path) => gltf_scene(path),
+        Some(mesh) => fitted_mesh_scene(mesh, memory_limit),
+    }
+}
+
+/// Whether an input is read as a scene file (by its `.toml` extension).
+pub fn is_scene_file(path: &Path) -> bool {
+    path.extension().is_some_and(|e| e.eq_ignore_ascii_case("toml"))
 }
 
 /// The default camera, lights and material, looking at `mesh` (every part of it, each with
@@ -46,24 +56,26 @@ fn fitted_mesh_scene(mesh: &Path, memory_limit: u64) -> Result<Scene, Error> {
     Ok(Scene::new(objects(parts, fit.transform())))
 }
 
-/// A glTF file as it says: with its camera, or fitted like any mesh without one; with its
-/// lights, or the default lights placed as they would be around a fitted mesh. Also the
-/// camera's aspect ratio, when it has one.
-fn gltf_scene(path: &Path) -> Result<(Scene, Option<f64>), Error> {
+/// A glTF file as it says: with its camera (the image width following its aspect ratio), or
+/// fitted like any mesh without one; with its lights, or the default lights placed as they
+/// would be around a fitted mesh.
+fn gltf_scene(path: &Path) -> Result<Scene, Error> {
     let gltf = zpipe_io::gltf::load(path)?;
     let fit = Fit::of(&gltf.parts);
     let transform = if gltf.camera.is_some() { Transform::default() } else { fit.transform() };
     let mut scene = Scene::new(objects(gltf.parts, transform));
-    let aspect = gltf.camera.and_then(|camera| camera.aspect_ratio);
     if let Some(camera) = gltf.camera {
         scene.camera = camera.camera;
+        if let Some(aspect) = camera.aspect_ratio {
+            scene.image.width = ((f64::from(scene.image.height) * aspect).round() as u32).clamp(1, MAX_IMAGE_SIZE);
+        }
         // The default lights, where they would be relative to the fitted mesh.
         scene.lights = scene.lights.iter().map(|light| fit.unfit(*light)).collect();
     }
     if !gltf.lights.is_empty() {
         scene.lights = gltf.lights;
     }
-    Ok((scene, aspect))
+    Ok(scene)
 }
 
 /// One object per part, all with `transform`, each with its file's material (or the default).
@@ -120,11 +132,15 @@ fn apply_overrides(scene: &mut Scene, args: &RenderArgs) {
     if let Some(h) = args.height {
         scene.image.height = h;
     }
+    if let Some(samples) = args.samples.as_deref().and_then(|s| s.parse().ok()) {
+        scene.image.samples = samples;
+    }
     let render = &mut scene.render;
     render.shader = pick(&args.shader, ShaderKind::from_name, render.shader);
     render.frequency = pick(&args.frequency, Frequency::from_name, render.frequency);
     render.visibility = pick(&args.visibility, Visibility::from_name, render.visibility);
     render.cull = pick(&args.cull, CullMode::from_name, render.cull);
+    render.antialias = pick(&args.antialias, Antialias::from_name, render.antialias);
 }
 
 /// The value a flag names, or `current` without the flag (clap has checked the name).

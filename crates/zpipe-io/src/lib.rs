@@ -14,6 +14,6 @@ pub mod obj;
 pub mod scene_file;
 
 pub use error::Error;
-pub use meshes::{MeshPart, default_scene, load_mesh, load_mesh_within, load_parts_within};
+pub use meshes::{MeshPart, default_scene, is_gltf, load_mesh, load_mesh_within, load_parts_within};
 pub use mtl::{MaterialSource, TextureSource};
 pub use scene_file::{LoadedScene, load_scene, load_scene_with_sources, load_scene_within};

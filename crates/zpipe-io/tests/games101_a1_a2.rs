@@ -92,13 +92,50 @@ fn a1_rodrigues_rotation_about_any_axis() {
     assert_wireframe(&image, projected_corners("a1/rodrigues"));
 }
 
+/// The RGB8 image of `scene`.
+fn render_scene(scene: &zpipe::Scene) -> Vec<u8> {
+    let mut renderer = zpipe::SceneRenderer::new(scene).unwrap();
+    renderer.render();
+    let mut rgb = Vec::new();
+    renderer.to_rgb8(&mut rgb);
+    rgb
+}
+
 #[test]
-fn a2_the_green_triangle_is_in_front_of_the_blue_one() {
+fn a2_the_green_triangle_is_in_front_of_the_blue_one_without_black_edges() {
+    const GREEN: [u8; 3] = [217, 238, 185];
+    const BLUE: [u8; 3] = [185, 217, 238];
     let image = check("a2/two_triangles");
-    let colours: std::collections::BTreeSet<[u8; 3]> = image.rgb.chunks_exact(3).map(|p| [p[0], p[1], p[2]]).collect();
-    assert_eq!(colours, [[0, 0, 0], [185, 217, 238], [217, 238, 185]].into_iter().collect());
     // Where both cover the pixel, as the assignment's image shows: (420, 300) is inside both.
     let at = |x: u32, y: u32| &image.rgb[3 * (y * image.width + x) as usize..][..3];
-    assert_eq!(at(420, 300), [217, 238, 185]);
-    assert_eq!(at(600, 380), [185, 217, 238]);
+    assert_eq!(at(420, 300), GREEN);
+    assert_eq!(at(600, 380), BLUE);
+    // One sample per pixel: only the two colours and black.
+    let mut scene = zpipe_io::load_scene(&example("a2/two_triangles.toml")).unwrap();
+    assert_eq!(scene.image.samples, 4, "2 × 2 supersampling");
+    scene.image.samples = 1;
+    let single = render_scene(&scene);
+    let colours: std::collections::BTreeSet<[u8; 3]> = single.chunks_exact(3).map(|p| [p[0], p[1], p[2]]).collect();
+    assert_eq!(colours, [[0, 0, 0], BLUE, GREEN].into_iter().collect());
+    // With 4 samples, a pixel the single sample shows blue or green and whose neighbours are
+    // all blue or green (inside the union) is a mix of the two, never darker: no black edges.
+    let w = image.width as usize;
+    let single_at =
+        |x: usize, y: usize| [single[3 * (y * w + x)], single[3 * (y * w + x) + 1], single[3 * (y * w + x) + 2]];
+    let mut blended = 0;
+    for y in 1..image.height as usize - 1 {
+        for x in 1..w - 1 {
+            let inside = (y - 1..=y + 1).all(|j| (x - 1..=x + 1).all(|i| single_at(i, j) != [0, 0, 0]));
+            if !inside {
+                continue;
+            }
+            let p = &image.rgb[3 * (y * w + x)..][..3];
+            for c in 0..3 {
+                let (lo, hi) = (GREEN[c].min(BLUE[c]), GREEN[c].max(BLUE[c]));
+                assert!((lo..=hi).contains(&p[c]), "pixel ({x}, {y}) is {p:?}, not a mix of green and blue");
+            }
+            blended += usize::from(p != GREEN && p != BLUE);
+        }
+    }
+    assert!(blended > 100, "only {blended} blended pixels along the overlap's edge");
 }
