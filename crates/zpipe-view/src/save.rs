@@ -12,7 +12,10 @@ use zpipe::{Camera, Light, RenderSettings, Scene};
 const HEADER: &str = "# Written by `zpipe view` (P). Render it with `zpipe render THIS.toml`.\n";
 
 /// `scene` as scene-file text; `meshes` names each object's mesh (`builtin:NAME` or a path
-/// that does not depend on where the file is written, e.g. an absolute one).
+/// that does not depend on where the file is written, e.g. an absolute one). An empty name
+/// marks another part of the previous object's mesh file (a file with several materials is
+/// one object per material): the parts are written as one `[[object]]` without a material,
+/// so that the file's materials come back when it is read.
 ///
 /// # Panics
 /// If `meshes` does not have one entry per object.
@@ -55,9 +58,12 @@ pub fn scene_toml(scene: &Scene, meshes: &[String]) -> String {
         ]),
     });
     doc.insert("light".into(), Value::Array(lights.collect()));
-    let objects = scene.objects.iter().zip(meshes).map(|(o, mesh)| {
+    let starts = (0..scene.objects.len()).filter(|&i| !meshes[i].is_empty());
+    let objects = starts.map(|i| {
+        let (o, mesh) = (&scene.objects[i], &meshes[i]);
+        let parts = meshes.get(i + 1).is_some_and(String::is_empty);
         let (t, m) = (&o.transform, &o.material);
-        table([
+        let mut object = table([
             ("mesh", Value::String(mesh.clone())),
             ("scale", vec3(t.scale)),
             ("rotate", table([("axis", vec3(t.rotation.axis)), ("degrees", Value::Float(t.rotation.degrees))])),
@@ -72,7 +78,11 @@ pub fn scene_toml(scene: &Scene, meshes: &[String]) -> String {
                     ("shininess", Value::Float(f32_as_f64(m.shininess))),
                 ]),
             ),
-        ])
+        ]);
+        if let (true, Value::Table(t)) = (parts, &mut object) {
+            t.remove("material");
+        }
+        object
     });
     doc.insert("object".into(), Value::Array(objects.collect()));
     format!("{HEADER}{doc}")
@@ -216,6 +226,21 @@ mod tests {
         let parsed = reparse(&text);
         assert_eq!(parsed.camera, state.camera);
         assert_eq!(Modes::of(&Scene { image: scene.image, ..parsed }), state.modes, "samples are in [image]");
+    }
+
+    #[test]
+    fn the_parts_of_a_file_with_several_materials_are_written_as_one_object() {
+        let dir = tempfile::tempdir().unwrap();
+        std::fs::write(dir.path().join("two.mtl"), "newmtl a\nKd 1 0 0\nnewmtl b\nKd 0 0 1\n").unwrap();
+        let obj = "mtllib two.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nusemtl a\nf 1 2 3\nusemtl b\nf 3 2 1\n";
+        std::fs::write(dir.path().join("m.obj"), obj).unwrap();
+        let text = "[[object]]\nmesh = \"m.obj\"\nscale = 2\n[[object]]\nmesh = \"builtin:cube\"\n";
+        let scene = parse_scene(text, Path::new("s.toml"), dir.path()).unwrap();
+        assert_eq!(scene.objects.len(), 3);
+        let path = dir.path().join("m.obj").to_string_lossy().into_owned();
+        let written = scene_toml(&scene, &[path, String::new(), "builtin:cube".into()]);
+        let again = parse_scene(&written, Path::new("view.toml"), dir.path()).unwrap();
+        assert_eq!(again.objects, scene.objects, "the materials come from the file again");
     }
 
     #[test]

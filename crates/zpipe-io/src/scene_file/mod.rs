@@ -101,7 +101,7 @@ fn parse(text: &str, file: &Path, base_dir: &Path, memory_limit: u64) -> Result<
     }
     let loaded = load_meshes(objects(&top)?, base_dir, memory_limit)?;
     scene.objects = loaded.objects;
-    Ok(LoadedScene { scene, sources: loaded.sources })
+    Ok(LoadedScene { scene, sources: loaded.sources, entries: loaded.entries })
 }
 
 /// A TOML syntax error at the line its span starts on, without toml's source excerpt.
@@ -367,7 +367,7 @@ fn load_meshes(specs: Vec<ObjectSpec>, base_dir: &Path, memory_limit: u64) -> Re
     type Parts = Arc<Vec<(Arc<Mesh>, Option<MaterialSource>)>>;
     let mut loaded: HashMap<MeshKey, Parts> = HashMap::new();
     let mut result = Loaded::default();
-    for spec in specs {
+    for (entry, spec) in specs.into_iter().enumerate() {
         let parts = match loaded.entry(spec.mesh.key) {
             Entry::Occupied(entry) => Arc::clone(entry.get()),
             Entry::Vacant(entry) => {
@@ -382,6 +382,7 @@ fn load_meshes(specs: Vec<ObjectSpec>, base_dir: &Path, memory_limit: u64) -> Re
             let object = Object { mesh: Arc::clone(mesh), transform: spec.transform, normals: spec.normals, material };
             result.objects.push(object);
             result.sources.push(source.clone());
+            result.entries.push(entry);
         }
     }
     Ok(result)
@@ -392,6 +393,7 @@ fn load_meshes(specs: Vec<ObjectSpec>, base_dir: &Path, memory_limit: u64) -> Re
 struct Loaded {
     objects: Vec<Object>,
     sources: Vec<Option<MaterialSource>>,
+    entries: Vec<usize>,
 }
 
 /// A scene file read, with what its mesh files say about materials and textures.
@@ -402,6 +404,9 @@ pub struct LoadedScene {
     /// For each of `scene.objects`, the material its mesh file gives (with the textures it
     /// names, not loaded), `None` for a built-in or a file without materials.
     pub sources: Vec<Option<MaterialSource>>,
+    /// For each of `scene.objects`, the `[[object]]` it comes from, counting from 0 (an
+    /// object whose mesh file has several materials is several objects).
+    pub entries: Vec<usize>,
 }
 
 #[cfg(test)]
