@@ -10,7 +10,7 @@ use zpipe::{
 };
 use zpipe_io::{Error, MeshPart, default_scene, is_gltf, load_parts_within, load_scene_within};
 
-use crate::args::RenderArgs;
+use crate::args::SceneArgs;
 
 /// A mesh given on the command line is scaled so that its bounding box's half-diagonal is
 /// this long: a sphere of radius 3 seen from the default camera (distance 10, 45°) fills
@@ -19,8 +19,16 @@ const FIT_RADIUS: f64 = 3.0;
 
 /// The scene the arguments describe, with the flags' overrides applied; a mesh file that
 /// alone would exceed `--memory-limit` is refused before it is loaded.
-pub fn scene(args: &RenderArgs) -> Result<Scene, Error> {
-    let mut scene = load(args.input.as_deref(), args.memory_limit)?;
+pub fn scene(args: &SceneArgs) -> Result<Scene, Error> {
+    scene_or(args, || Ok(default_scene()))
+}
+
+/// [`scene`], with `default` the scene without an input.
+pub fn scene_or(args: &SceneArgs, default: impl FnOnce() -> Result<Scene, Error>) -> Result<Scene, Error> {
+    let mut scene = match &args.input {
+        None => default()?,
+        Some(input) => load(Some(input), args.memory_limit)?,
+    };
     // A glTF camera's aspect ratio (the image's, as loaded) decides the width from --height.
     if let (Some(path), Some(height), None) = (&args.input, args.height, args.width)
         && is_gltf(path)
@@ -125,7 +133,7 @@ impl Fit {
     }
 }
 
-fn apply_overrides(scene: &mut Scene, args: &RenderArgs) {
+fn apply_overrides(scene: &mut Scene, args: &SceneArgs) {
     if let Some(w) = args.width {
         scene.image.width = w;
     }
