@@ -83,7 +83,7 @@ fn axis(text: &str) -> Result<DVec3, String> {
 /// `zpipe view`.
 #[derive(Debug, Args)]
 pub struct ViewArgs {
-    /// A scene file (.toml), a mesh (.obj, or builtin:cube|sphere|plane|spot), or nothing for
+    /// A scene file (.toml), a mesh (.obj, .gltf, .glb, or builtin:cube|sphere|plane|spot), or nothing for
     /// the built-in default scene, as for `zpipe render`.
     pub input: Option<PathBuf>,
 
@@ -148,7 +148,7 @@ pub struct RenderArgs {
 /// The input and the scene overrides that `render` and `animate` share.
 #[derive(Debug, Args)]
 pub struct SceneArgs {
-    /// A scene file (.toml), a mesh (.obj, or builtin:cube|sphere|plane|spot), or nothing for
+    /// A scene file (.toml), a mesh (.obj, .gltf, .glb, or builtin:cube|sphere|plane|spot), or nothing for
     /// the built-in default scene (for animate: a turning cube). A mesh is centred, scaled to
     /// fit the default camera's view and drawn with the default camera, lights and material.
     pub input: Option<PathBuf>,
