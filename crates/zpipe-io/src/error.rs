@@ -35,6 +35,15 @@ pub enum Error {
         message: String,
     },
 
+    /// A texture image that cannot be used (not PNG or JPEG, corrupt, empty, too large).
+    #[error("{}: {message}", file.display())]
+    Texture {
+        /// The image file (or `builtin:NAME`).
+        file: PathBuf,
+        /// What is wrong with it.
+        message: String,
+    },
+
     // The system failed.
     /// Reading or writing a file failed.
     #[error("{}: {source}", path.display())]

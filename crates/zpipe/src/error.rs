@@ -51,6 +51,16 @@ pub enum Error {
         /// What is wrong with the mesh.
         source: MeshError,
     },
+    /// A texture-mapping shader on an object without the texture it maps.
+    #[error("object {object}: shader \"{shader}\" needs material.{key}")]
+    MissingTexture {
+        /// 0-based object index.
+        object: usize,
+        /// The shader's name.
+        shader: &'static str,
+        /// The material key of the texture, e.g. `height_map`.
+        key: &'static str,
+    },
     /// The camera is unusable.
     #[error("camera: {0}")]
     Camera(#[from] CameraError),

@@ -28,7 +28,11 @@ pub type Shadeable<'a, V> = (&'a TriangleSetup, &'a Interpolants<V>);
 #[inline]
 fn fragment_at<V: Varyings>((tri, attrs): Shadeable<'_, V>, e: [i64; 3], (x, y): (u32, u32)) -> Fragment<V> {
     let b = tri.barycentrics(e);
-    let varyings = V::interpolate(&attrs.varyings, attrs.perspective_weights(b));
+    let mut varyings = V::interpolate(&attrs.varyings, attrs.perspective_weights(b));
+    if V::DERIVATIVES {
+        let dw = attrs.perspective_weight_derivatives(b, tri.barycentric_gradients());
+        varyings = varyings.with_derivatives(&attrs.varyings, dw);
+    }
     Fragment { x, y, depth: tri.depth_at(b), front_facing: attrs.front_facing, varyings }
 }
 

@@ -50,6 +50,7 @@ pub mod shader;
 pub mod shading;
 pub mod shapes;
 pub mod state;
+pub mod texture;
 pub mod transform;
 pub mod vertex;
 
@@ -65,4 +66,5 @@ pub use scene::{Frequency, ImageSettings, Lighting, Object, RenderSettings, Scen
 pub use shader::{ClipVertex, Flat, Fragment, Shader, Varyings};
 pub use shading::{Material, PointLight};
 pub use state::{Clear, CullMode, DepthMode, RasterState};
+pub use texture::{Filter, Sampler, Texture, TextureError, Wrap};
 pub use transform::{Rotation, Transform};

@@ -12,6 +12,10 @@ use glam::{DVec3, Vec2, Vec3};
 
 use crate::draw::VertexBuffer;
 
+mod textured;
+
+pub use textured::TexturedVertex;
+
 /// Why a mesh cannot be used.
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
 pub enum MeshError {
@@ -59,6 +63,9 @@ pub enum MeshError {
     /// `normals = "file"` on a mesh whose faces do not all have normals.
     #[error("not every face has a normal (normals = \"file\")")]
     MissingNormals,
+    /// A texture is mapped onto a mesh whose faces do not all have texture coordinates.
+    #[error("not every face has texture coordinates, which its textures need")]
+    MissingTexCoords,
 }
 
 /// How vertex normals are chosen.

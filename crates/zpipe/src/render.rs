@@ -13,7 +13,10 @@ use crate::mesh::{FlatVertex, MeshError};
 use crate::resolve::{self, Encoding};
 use crate::scene::{Frequency, Lighting, Object, Scene, ShaderKind, Visibility};
 use crate::shader::Shader;
-use crate::shading::{BlinnPhong, DepthGrey, NormalColor, PerPixel, PerTriangle, PerVertex, Spaces, Surface, Unlit};
+use crate::shading::{
+    BlinnPhong, Bump, DepthGrey, Displacement, HeightMap, NormalColor, NormalMapped, PerPixel, PerTriangle, PerVertex,
+    Spaces, Surface, TextureColor, TextureMaps, Textured, TexturedSurface, Unlit,
+};
 use crate::state::{Clear, RasterState};
 use crate::{Error, painter};
 
@@ -53,6 +56,7 @@ impl SceneRenderer {
             return Err(Error::Samples(image.samples));
         }
         scene.camera.validate()?;
+        check_textures(scene)?;
         Ok(Self {
             framebuffer: Framebuffer::with_tile_size(image.width, image.height, tile_size)?,
             clear: Clear { color: image.background, depth: 1.0 },
@@ -96,6 +100,21 @@ impl SceneRenderer {
     #[must_use]
     pub fn triangle_count(&self) -> usize {
         self.triangles
+    }
+}
+
+/// Every object has the texture the scene's shader maps.
+fn check_textures(scene: &Scene) -> Result<(), Error> {
+    let shader = scene.render.shader;
+    let (key, has): (_, fn(&TextureMaps) -> bool) = match shader {
+        ShaderKind::Texture => ("texture", |m| m.diffuse.is_some()),
+        ShaderKind::Bump | ShaderKind::Displacement => ("height_map", |m| m.height.is_some()),
+        ShaderKind::NormalMap => ("normal_map", |m| m.normal.is_some()),
+        _ => return Ok(()),
+    };
+    match scene.objects.iter().position(|o| !has(&o.maps)) {
+        Some(object) => Err(Error::MissingTexture { object, shader: shader.name(), key }),
+        None => Ok(()),
     }
 }
 
@@ -197,7 +216,39 @@ fn prepare(ctx: &Context<'_>, rasterizer: Rasterizer) -> Result<Box<dyn Frame>, 
             let frequency = if frequency == Frequency::Flat { Frequency::Flat } else { Frequency::Phong };
             at_frequency(ctx, frequency, Space::View, r, |o| Unlit { color: o.material.kd })
         }
+        ShaderKind::Texture => textured(ctx, lighting, r, |o| TextureColor {
+            lighting: ctx.blinn_phong(o),
+            diffuse: o.maps.diffuse.clone(),
+            sampler: o.maps.sampler,
+        }),
+        // Like `normal`, the bumped normal is shown in view space.
+        ShaderKind::Bump => textured(ctx, Space::View, r, |o| Bump { height: height_map(o) }),
+        ShaderKind::Displacement => {
+            textured(ctx, lighting, r, |o| Displacement { height: height_map(o), lighting: ctx.blinn_phong(o) })
+        }
+        ShaderKind::NormalMap => textured(ctx, lighting, r, |o| NormalMapped {
+            lighting: ctx.blinn_phong(o),
+            normal: o.maps.normal.clone(),
+            diffuse: o.maps.diffuse.clone(),
+            sampler: o.maps.sampler,
+        }),
     }
+}
+
+fn height_map(o: &Object) -> HeightMap {
+    HeightMap { texture: o.maps.height.clone(), sampler: o.maps.sampler }
+}
+
+/// A texture-mapping surface, always per pixel; a mesh needs texture coordinates only when
+/// its object has a texture.
+fn textured<F: TexturedSurface + Send + 'static>(
+    ctx: &Context<'_>,
+    space: Space,
+    rasterizer: Rasterizer,
+    surface: impl Fn(&Object) -> F,
+) -> Result<Box<dyn Frame>, Error> {
+    let buffer = |o: &Object| o.mesh.textured_vertex_buffer(o.normals, o.maps.any());
+    build(ctx, rasterizer, buffer, |o| Textured { spaces: ctx.spaces(o, space), surface: surface(o) })
 }
 
 fn at_frequency<F: Surface + Send + 'static>(

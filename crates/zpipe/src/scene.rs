@@ -8,8 +8,9 @@ use glam::Vec3;
 use crate::camera::Camera;
 use crate::mesh::{Mesh, NormalsMode};
 use crate::resolve::Encoding;
-use crate::shading::{Material, PointLight};
+use crate::shading::{Material, PointLight, TextureMaps};
 use crate::state::CullMode;
+use crate::texture::{Filter, Wrap};
 use crate::transform::Transform;
 
 /// How hidden surfaces are removed.
@@ -35,6 +36,24 @@ pub enum ShaderKind {
     Depth,
     /// The material's `kd`, unlit.
     Unlit,
+    /// Blinn-Phong with `kd` from the object's texture (GAMES101 A3 `texture`); per pixel.
+    Texture,
+    /// The normal bumped by the height map, as a colour (GAMES101 A3 `bump`); per pixel.
+    Bump,
+    /// The shading point moved along the normal by the height map and Blinn-Phong with the
+    /// bumped normal (GAMES101 A3 `displacement`); per pixel.
+    Displacement,
+    /// Blinn-Phong with the normal from a tangent-space normal map and `kd` from the texture
+    /// if there is one; per pixel.
+    NormalMap,
+}
+
+impl ShaderKind {
+    /// Whether the shader maps textures, and so always shades per pixel.
+    #[must_use]
+    pub fn is_textured(self) -> bool {
+        matches!(self, Self::Texture | Self::Bump | Self::Displacement | Self::NormalMap)
+    }
 }
 
 /// Where the surface function is evaluated.
@@ -83,12 +102,23 @@ macro_rules! named {
 }
 
 named!(Visibility { "z-buffer" => ZBuffer, "painter" => Painter });
-named!(ShaderKind { "blinn-phong" => BlinnPhong, "normal" => Normal, "depth" => Depth, "unlit" => Unlit });
+named!(ShaderKind {
+    "blinn-phong" => BlinnPhong,
+    "normal" => Normal,
+    "depth" => Depth,
+    "unlit" => Unlit,
+    "texture" => Texture,
+    "bump" => Bump,
+    "displacement" => Displacement,
+    "normal-map" => NormalMap,
+});
 named!(Frequency { "flat" => Flat, "gouraud" => Gouraud, "phong" => Phong });
 named!(Lighting { "world" => World, "games101" => Games101 });
 named!(CullMode { "none" => None, "back" => Back, "front" => Front });
 named!(NormalsMode { "auto" => Auto, "file" => File, "face" => Face, "smooth" => Smooth });
 named!(Encoding { "linear" => Linear, "srgb" => Srgb });
+named!(Filter { "nearest" => Nearest, "bilinear" => Bilinear, "trilinear" => Trilinear });
+named!(Wrap { "repeat" => Repeat, "clamp" => Clamp, "mirror" => Mirror });
 
 /// The output image.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -158,13 +188,21 @@ pub struct Object {
     pub normals: NormalsMode,
     /// Reflection coefficients.
     pub material: Material,
+    /// Textures, for the texture-mapping shaders.
+    pub maps: TextureMaps,
 }
 
 impl Object {
-    /// `mesh` untransformed, with automatic normals and the default material.
+    /// `mesh` untransformed, with automatic normals, the default material and no textures.
     #[must_use]
     pub fn new(mesh: Arc<Mesh>) -> Self {
-        Self { mesh, transform: Transform::default(), normals: NormalsMode::Auto, material: Material::default() }
+        Self {
+            mesh,
+            transform: Transform::default(),
+            normals: NormalsMode::Auto,
+            material: Material::default(),
+            maps: TextureMaps::default(),
+        }
     }
 }
 

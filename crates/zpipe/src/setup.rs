@@ -190,6 +190,15 @@ impl TriangleSetup {
         e.map(|v| v as f32 * self.inv_area)
     }
 
+    /// How the screen-space barycentrics change one pixel to the right (`[0]`) and one row
+    /// down (`[1]`): constants of the triangle, from its edge functions.
+    #[must_use]
+    pub fn barycentric_gradients(&self) -> [[f32; 3]; 2] {
+        let edges = self.edges();
+        let per_pixel = fixed::SUBPIXEL_ONE as f32 * self.inv_area;
+        [edges.map(|e| e.dx as f32 * per_pixel), edges.map(|e| e.dy as f32 * per_pixel)]
+    }
+
     /// Window depth, interpolated linearly in screen space (it is affine there).
     #[inline]
     #[must_use]
@@ -206,6 +215,23 @@ impl<V> Interpolants<V> {
         let q = [b[0] * self.inv_w[0], b[1] * self.inv_w[1], b[2] * self.inv_w[2]];
         let inv_sum = 1.0 / (q[0] + q[1] + q[2]);
         q.map(|q| q * inv_sum)
+    }
+
+    /// The derivatives of [`Interpolants::perspective_weights`] at `b`, given the screen-space
+    /// barycentric gradients `g` ([`TriangleSetup::barycentric_gradients`]): with `q = b / w`
+    /// and `s = Σ q`, the weight `q_i / s` changes by `(∂q_i − λ_i · ∂s) / s`. Exact for the
+    /// triangle's plane, with no neighbouring pixels needed.
+    #[inline]
+    #[must_use]
+    pub fn perspective_weight_derivatives(&self, b: [f32; 3], g: [[f32; 3]; 2]) -> [[f32; 3]; 2] {
+        let q = [b[0] * self.inv_w[0], b[1] * self.inv_w[1], b[2] * self.inv_w[2]];
+        let inv_sum = 1.0 / (q[0] + q[1] + q[2]);
+        let weights = q.map(|q| q * inv_sum);
+        g.map(|g| {
+            let dq = [g[0] * self.inv_w[0], g[1] * self.inv_w[1], g[2] * self.inv_w[2]];
+            let ds = dq[0] + dq[1] + dq[2];
+            [0, 1, 2].map(|i| (dq[i] - weights[i] * ds) * inv_sum)
+        })
     }
 }
 

@@ -15,6 +15,20 @@ pub trait Varyings: Copy + Send + Sync {
     fn lerp(a: Self, b: Self, t: f32) -> Self;
     /// `v[0] · w[0] + v[1] · w[1] + v[2] · w[2]`, for weights that sum to one.
     fn interpolate(v: &[Self; 3], w: [f32; 3]) -> Self;
+
+    /// Whether the fragment stage should call [`Varyings::with_derivatives`]. Texture
+    /// coordinates say yes: their rate of change across the screen picks the mip level.
+    const DERIVATIVES: bool = false;
+
+    /// The interpolated value `self`, told its rate of change across the screen: `dw[0]` and
+    /// `dw[1]` are the derivatives of the perspective-correct weights per pixel to the right
+    /// and per row down, exact for the triangle's plane (so `Σ v[i] · dw[0][i]` is `∂v/∂x`).
+    /// Only called when [`Varyings::DERIVATIVES`] is true; the default ignores it.
+    #[inline]
+    #[must_use]
+    fn with_derivatives(self, _vertices: &[Self; 3], _dw: [[f32; 3]; 2]) -> Self {
+        self
+    }
 }
 
 /// Every `f32` vector type interpolates component-wise.
@@ -49,6 +63,11 @@ impl<A: Varyings, B: Varyings> Varyings for (A, B) {
     #[inline]
     fn interpolate(v: &[Self; 3], w: [f32; 3]) -> Self {
         (A::interpolate(&[v[0].0, v[1].0, v[2].0], w), B::interpolate(&[v[0].1, v[1].1, v[2].1], w))
+    }
+    const DERIVATIVES: bool = A::DERIVATIVES || B::DERIVATIVES;
+    #[inline]
+    fn with_derivatives(self, v: &[Self; 3], dw: [[f32; 3]; 2]) -> Self {
+        (self.0.with_derivatives(&[v[0].0, v[1].0, v[2].0], dw), self.1.with_derivatives(&[v[0].1, v[1].1, v[2].1], dw))
     }
 }
 

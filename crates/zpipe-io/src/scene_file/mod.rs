@@ -19,10 +19,12 @@ use zpipe::{
 };
 
 use self::fields::{Context, Field, Range, Section, show_vec};
+use self::maps::{MapSpecs, TextureLoader, map_specs};
 use crate::Error;
 use crate::meshes::{BUILTIN_MESHES, BUILTIN_PREFIX, load_mesh_within};
 
 mod fields;
+mod maps;
 
 type Result<T> = std::result::Result<T, Error>;
 
@@ -34,7 +36,8 @@ const RENDER_KEYS: &[&str] =
 const LIGHT_KEYS: &[&str] = &["position", "intensity"];
 const OBJECT_KEYS: &[&str] = &["mesh", "scale", "rotate", "translate", "normals", "material"];
 const ROTATE_KEYS: &[&str] = &["axis", "degrees"];
-const MATERIAL_KEYS: &[&str] = &["ka", "kd", "ks", "shininess"];
+const MATERIAL_KEYS: &[&str] =
+    &["ka", "kd", "ks", "shininess", "texture", "height_map", "normal_map", "filter", "wrap", "texture_encoding"];
 
 /// The largest image side, the pipeline's limit.
 const MAX_SIZE: u32 = zpipe::fixed::MAX_IMAGE_SIZE;
@@ -84,7 +87,8 @@ fn parse(text: &str, file: &Path, base_dir: &Path, memory_limit: u64) -> Result<
     if let Some(lights) = lights(&top)? {
         scene.lights = lights;
     }
-    scene.objects = load_meshes(objects(&top)?, base_dir, memory_limit)?;
+    let mut textures = TextureLoader::new(file, base_dir, memory_limit);
+    scene.objects = load_meshes(objects(&top)?, base_dir, memory_limit, &mut textures)?;
     Ok(scene)
 }
 
@@ -187,6 +191,7 @@ struct ObjectSpec {
     transform: Transform,
     normals: NormalsMode,
     material: Material,
+    maps: MapSpecs,
 }
 
 fn objects(top: &Section) -> Result<Vec<ObjectSpec>> {
@@ -216,6 +221,7 @@ fn object(s: &Section) -> Result<ObjectSpec> {
         transform,
         normals: s.read("normals", NormalsMode::Auto, |f| f.choice(NormalsMode::NAMES))?,
         material: material(&s.section("material", MATERIAL_KEYS)?)?,
+        maps: map_specs(&s.section("material", MATERIAL_KEYS)?)?,
     })
 }
 
@@ -298,7 +304,12 @@ fn normalize(path: &Path) -> PathBuf {
 }
 
 /// Loads each mesh once and gives the objects that name it the same `Arc`.
-fn load_meshes(specs: Vec<ObjectSpec>, base_dir: &Path, memory_limit: u64) -> Result<Vec<Object>> {
+fn load_meshes(
+    specs: Vec<ObjectSpec>,
+    base_dir: &Path,
+    memory_limit: u64,
+    textures: &mut TextureLoader,
+) -> Result<Vec<Object>> {
     let mut loaded: HashMap<MeshKey, Arc<Mesh>> = HashMap::new();
     let object = |spec: ObjectSpec| {
         let mesh = match loaded.entry(spec.mesh.key) {
@@ -307,7 +318,8 @@ fn load_meshes(specs: Vec<ObjectSpec>, base_dir: &Path, memory_limit: u64) -> Re
                 Arc::clone(entry.insert(Arc::new(load_mesh_within(&spec.mesh.spec, base_dir, memory_limit)?)))
             }
         };
-        Ok(Object { mesh, transform: spec.transform, normals: spec.normals, material: spec.material })
+        let maps = textures.load(spec.maps)?;
+        Ok(Object { mesh, transform: spec.transform, normals: spec.normals, material: spec.material, maps })
     };
     specs.into_iter().map(object).collect()
 }

@@ -268,7 +268,8 @@ fn unknown_keys_and_tables_list_the_allowed_keys() {
         ),
         (
             &format!("{obj}\n[object.material]\nroughness = 1"),
-            "[[object]] #1.material: unknown key \"roughness\" (allowed: ka, kd, ks, shininess)",
+            "[[object]] #1.material: unknown key \"roughness\" (allowed: ka, kd, ks, shininess, texture, height_map, \
+             normal_map, filter, wrap, texture_encoding)",
         ),
     ]);
 }
@@ -291,7 +292,8 @@ fn wrong_types_say_what_was_found() {
         ("[render]\ncull = 1", "[render].cull: expected one of \"none\", \"back\", \"front\", got an integer (1)"),
         (
             "[render]\nshader = \"phong\"",
-            "[render].shader: expected one of \"blinn-phong\", \"normal\", \"depth\", \"unlit\", got \"phong\"",
+            "[render].shader: expected one of \"blinn-phong\", \"normal\", \"depth\", \"unlit\", \"texture\", \"bump\", \
+             \"displacement\", \"normal-map\", got \"phong\"",
         ),
         (
             "[render]\nvisibility = \"painters\"",

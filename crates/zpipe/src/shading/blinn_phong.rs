@@ -65,10 +65,18 @@ pub struct BlinnPhong {
 
 impl Surface for BlinnPhong {
     fn shade<R: Real>(&self, p: V3<R>, n: V3<R>) -> V3<R> {
+        self.shade_with_kd(p, n, V3::splat(self.material.kd))
+    }
+}
+
+impl BlinnPhong {
+    /// [`Surface::shade`] with the diffuse reflectance `kd` instead of the material's (a
+    /// texture's colour, for example).
+    pub fn shade_with_kd<R: Real>(&self, p: V3<R>, n: V3<R>, kd: V3<R>) -> V3<R> {
         let m = &self.material;
         let ambient = V3::splat(m.ka * self.ambient);
         let mut color = if self.ambient_per_light { V3::splat(Vec3::ZERO) } else { ambient };
-        let (kd, ks, shininess) = (V3::splat(m.kd), V3::splat(m.ks), R::splat(m.shininess));
+        let (ks, shininess) = (V3::splat(m.ks), R::splat(m.shininess));
         let v = (V3::splat(self.viewer) - p).normalize();
         for light in &self.lights {
             let r = V3::splat(light.position) - p;

@@ -15,13 +15,20 @@
 
 mod blinn_phong;
 mod debug;
+mod maps;
 pub mod real;
+mod textured;
 
 use glam::{Mat3, Mat4, Vec3};
 use wide::f32x8;
 
 pub use blinn_phong::{BlinnPhong, Material, PointLight};
 pub use debug::{DepthGrey, NormalColor, Unlit};
+pub use maps::{
+    Bump, Displacement, GAMES101_HEIGHT_SCALE, GAMES101_KH, GAMES101_KN, HeightMap, NormalMapped, TextureColor,
+    TextureMaps,
+};
+pub use textured::{Textured, TexturedPoint, TexturedSurface};
 
 use self::real::{LANES, Real, V3};
 use crate::mesh::{FlatVertex, Vertex};

@@ -1,0 +1,116 @@
+//! Texture-mapped shading, per pixel: a [`TexturedSurface`] sees the interpolated texture
+//! coordinate, its screen-space derivatives (for the mip level) and the tangent frame.
+//!
+//! These shaders are scalar: a texture fetch is a gather, which eight SIMD lanes cannot do
+//! faster than eight scalar fetches, and the surfaces below are dominated by their fetches.
+
+use glam::{Mat3, Vec2, Vec3, Vec4};
+
+use super::{Spaces, clamp01};
+use crate::mesh::TexturedVertex;
+use crate::shader::{ClipVertex, Fragment, Shader, Varyings};
+
+/// A point of a texture-mapped surface in shading space: the varyings of [`Textured`].
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct TexturedPoint {
+    /// Position in shading space.
+    pub position: Vec3,
+    /// Normal in shading space (unit length when a surface sees it).
+    pub normal: Vec3,
+    /// Texture coordinate.
+    pub uv: Vec2,
+    /// Tangent in shading space, handedness in `w` (see [`TexturedVertex::tangent`]).
+    pub tangent: Vec4,
+    /// `∂uv/∂x` per pixel and `∂uv/∂y` per row, exact for the triangle's plane.
+    pub duv: [Vec2; 2],
+}
+
+impl Varyings for TexturedPoint {
+    #[inline]
+    fn lerp(a: Self, b: Self, t: f32) -> Self {
+        Self {
+            position: a.position.lerp(b.position, t),
+            normal: a.normal.lerp(b.normal, t),
+            uv: a.uv.lerp(b.uv, t),
+            tangent: a.tangent.lerp(b.tangent, t),
+            duv: a.duv,
+        }
+    }
+
+    #[inline]
+    fn interpolate(v: &[Self; 3], w: [f32; 3]) -> Self {
+        Self {
+            position: v[0].position * w[0] + v[1].position * w[1] + v[2].position * w[2],
+            normal: v[0].normal * w[0] + v[1].normal * w[1] + v[2].normal * w[2],
+            uv: v[0].uv * w[0] + v[1].uv * w[1] + v[2].uv * w[2],
+            tangent: v[0].tangent * w[0] + v[1].tangent * w[1] + v[2].tangent * w[2],
+            duv: [Vec2::ZERO; 2],
+        }
+    }
+
+    const DERIVATIVES: bool = true;
+
+    #[inline]
+    fn with_derivatives(self, v: &[Self; 3], dw: [[f32; 3]; 2]) -> Self {
+        let duv = dw.map(|d| v[0].uv * d[0] + v[1].uv * d[1] + v[2].uv * d[2]);
+        Self { duv, ..self }
+    }
+}
+
+impl TexturedPoint {
+    /// The tangent frame `[t b n]` of the interpolated tangent and normal (Gram-Schmidt
+    /// again, since interpolation bends them apart); `n` must be unit length.
+    #[must_use]
+    pub fn tangent_frame(&self) -> Mat3 {
+        let n = self.normal;
+        let t = self.tangent.truncate();
+        let t = (t - n * n.dot(t)).try_normalize().unwrap_or_else(|| n.any_orthonormal_vector());
+        let handedness = if self.tangent.w < 0.0 { -1.0 } else { 1.0 };
+        Mat3::from_cols(t, n.cross(t) * handedness, n)
+    }
+}
+
+/// A shading function of a texture-mapped point.
+pub trait TexturedSurface: Sync {
+    /// The linear RGB colour at `point` (unit normal), before clamping.
+    fn shade(&self, point: &TexturedPoint) -> Vec3;
+}
+
+/// Texture-mapped shading: position, normal, texture coordinate and tangent interpolated,
+/// the surface evaluated for every fragment.
+#[derive(Clone, Debug)]
+pub struct Textured<S> {
+    /// The transforms.
+    pub spaces: Spaces,
+    /// What to evaluate.
+    pub surface: S,
+}
+
+impl<S: TexturedSurface> Shader for Textured<S> {
+    type Vertex = TexturedVertex;
+    type Varyings = TexturedPoint;
+    const DISCARDS: bool = false;
+    // The clip position is `spaces.clip · position`.
+    const POSITION_ONLY: bool = true;
+
+    fn vertex(&self, v: &TexturedVertex) -> ClipVertex<TexturedPoint> {
+        let linear = Mat3::from_mat4(self.spaces.shading);
+        // A mirroring transform flips `n × t`, so the handedness flips with it.
+        let handedness = if linear.determinant() < 0.0 { -v.tangent.w } else { v.tangent.w };
+        ClipVertex {
+            position: self.spaces.clip_position(v.position),
+            varyings: TexturedPoint {
+                position: self.spaces.shading_position(v.position),
+                normal: self.spaces.normal * v.normal,
+                uv: v.uv,
+                tangent: (linear * v.tangent.truncate()).extend(handedness),
+                duv: [Vec2::ZERO; 2],
+            },
+        }
+    }
+
+    fn fragment(&self, f: &Fragment<TexturedPoint>) -> Option<Vec3> {
+        let point = TexturedPoint { normal: f.varyings.normal.normalize(), ..f.varyings };
+        Some(clamp01(self.surface.shade(&point)))
+    }
+}
