@@ -80,7 +80,14 @@ fn decode(bytes: &[u8], encoding: Encoding, memory_limit: u64) -> Result<Texture
     };
     let name = if format == ImageFormat::Png { "PNG" } else { "JPEG" };
     let reader = || ImageReader::with_format(Cursor::new(bytes), format);
-    let (width, height) = reader().into_dimensions().map_err(|e| format!("cannot read the {name} header: {e}"))?;
+    let (width, height) = match reader().into_dimensions() {
+        Ok(size) => size,
+        // The decoder refuses a zero side without saying so; the header says it plainly.
+        Err(_) if format == ImageFormat::Png && png_header_size(bytes).is_some_and(|(w, h)| w == 0 || h == 0) => {
+            png_header_size(bytes).unwrap_or_default()
+        }
+        Err(e) => return Err(format!("cannot read the {name} header: {}", one_line(&e))),
+    };
     if width == 0 || height == 0 || width > MAX_TEXTURE_SIZE || height > MAX_TEXTURE_SIZE {
         return Err(format!("the image is {width}×{height}; texture sides must be in 1..={MAX_TEXTURE_SIZE}"));
     }
@@ -89,8 +96,22 @@ fn decode(bytes: &[u8], encoding: Encoding, memory_limit: u64) -> Result<Texture
         let (needed, limit) = (zpipe::budget::Bytes(needed), zpipe::budget::Bytes(memory_limit));
         return Err(format!("a {width}×{height} texture needs about {needed}, over the memory limit of {limit}"));
     }
-    let image = reader().decode().map_err(|e| format!("cannot decode the {name} data: {e}"))?.to_rgb8();
+    let image = reader().decode().map_err(|e| format!("cannot decode the {name} data: {}", one_line(&e)))?.to_rgb8();
     Texture::from_rgb8(image.width(), image.height(), image.as_raw(), encoding).map_err(|e| e.to_string())
+}
+
+/// The width and height in a PNG's header chunk (`IHDR`, which must come first).
+fn png_header_size(bytes: &[u8]) -> Option<(u32, u32)> {
+    let ihdr = bytes.get(PNG_SIGNATURE.len()..PNG_SIGNATURE.len() + 16)?;
+    (&ihdr[4..8] == b"IHDR").then(|| {
+        let field = |at: usize| u32::from_be_bytes([ihdr[at], ihdr[at + 1], ihdr[at + 2], ihdr[at + 3]]);
+        (field(8), field(12))
+    })
+}
+
+/// A decoder's message on one line (some end in a newline or span several).
+fn one_line(e: &image::ImageError) -> String {
+    e.to_string().split_whitespace().collect::<Vec<_>>().join(" ")
 }
 
 /// What a file that is not an image starts with, for the error message.

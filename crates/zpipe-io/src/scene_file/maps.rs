@@ -9,7 +9,7 @@ use std::sync::Arc;
 
 use toml::Value;
 use zpipe::shading::TextureMaps;
-use zpipe::{Encoding, Filter, Sampler, Texture, Wrap};
+use zpipe::{Encoding, Filter, Mesh, Object, Sampler, ShaderKind, Texture, Wrap};
 
 use super::fields::{Field, Section};
 use super::{Result, normalize};
@@ -105,8 +105,16 @@ impl<'a> TextureLoader<'a> {
         Self { file, base_dir, memory_limit, loaded: HashMap::new() }
     }
 
-    /// The textures `specs` name; an image that cannot be used is an [`Error::Scene`] at its key.
-    pub(super) fn load(&mut self, specs: MapSpecs) -> Result<TextureMaps> {
+    /// The textures `specs` name for an object whose mesh is `mesh` (named `mesh_spec`); an
+    /// image that cannot be used, or a mesh without texture coordinates, is an
+    /// [`Error::Scene`] at the texture's key.
+    pub(super) fn load(&mut self, specs: MapSpecs, mesh: &Mesh, mesh_spec: &str) -> Result<TextureMaps> {
+        let first = [&specs.diffuse, &specs.height, &specs.normal].into_iter().flatten().next();
+        if let Some(spec) = first.filter(|_| mesh.tex_coord_triangles().is_none()) {
+            let message =
+                format!("the mesh {mesh_spec:?} has no texture coordinates (vt) on every face to map it with");
+            return Err(Error::Scene { file: self.file.into(), key: spec.key_path.clone(), message });
+        }
         Ok(TextureMaps {
             diffuse: self.one(specs.diffuse)?,
             height: self.one(specs.height)?,
@@ -123,5 +131,24 @@ impl<'a> TextureLoader<'a> {
         let texture = load_texture_within(&spec.spec, self.base_dir, spec.encoding, self.memory_limit)
             .map_err(|e| Error::Scene { file: self.file.into(), key: spec.key_path.clone(), message: e.to_string() })?;
         Ok(Some(Arc::clone(self.loaded.entry(spec.key).or_insert(Arc::new(texture)))))
+    }
+}
+
+/// Every object has the texture the scene's shader maps (the pipeline checks this too, but
+/// here the error can name the key).
+pub(super) fn check_shader_maps(file: &Path, shader: ShaderKind, objects: &[Object]) -> Result<()> {
+    let (key, has): (_, fn(&TextureMaps) -> bool) = match shader {
+        ShaderKind::Texture => ("texture", |m| m.diffuse.is_some()),
+        ShaderKind::Bump | ShaderKind::Displacement => ("height_map", |m| m.height.is_some()),
+        ShaderKind::NormalMap => ("normal_map", |m| m.normal.is_some()),
+        _ => return Ok(()),
+    };
+    match objects.iter().position(|o| !has(&o.maps)) {
+        Some(i) => Err(Error::Scene {
+            file: file.into(),
+            key: format!("[[object]] #{}.material.{key}", i + 1),
+            message: format!("missing (shader {:?} maps it)", shader.name()),
+        }),
+        None => Ok(()),
     }
 }

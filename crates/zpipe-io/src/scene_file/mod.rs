@@ -19,7 +19,7 @@ use zpipe::{
 };
 
 use self::fields::{Context, Field, Range, Section, show_vec};
-use self::maps::{MapSpecs, TextureLoader, map_specs};
+use self::maps::{MapSpecs, TextureLoader, check_shader_maps, map_specs};
 use crate::Error;
 use crate::meshes::{BUILTIN_MESHES, BUILTIN_PREFIX, load_mesh_within};
 
@@ -89,6 +89,7 @@ fn parse(text: &str, file: &Path, base_dir: &Path, memory_limit: u64) -> Result<
     }
     let mut textures = TextureLoader::new(file, base_dir, memory_limit);
     scene.objects = load_meshes(objects(&top)?, base_dir, memory_limit, &mut textures)?;
+    check_shader_maps(file, scene.render.shader, &scene.objects)?;
     Ok(scene)
 }
 
@@ -318,7 +319,7 @@ fn load_meshes(
                 Arc::clone(entry.insert(Arc::new(load_mesh_within(&spec.mesh.spec, base_dir, memory_limit)?)))
             }
         };
-        let maps = textures.load(spec.maps)?;
+        let maps = textures.load(spec.maps, &mesh, &spec.mesh.spec)?;
         Ok(Object { mesh, transform: spec.transform, normals: spec.normals, material: spec.material, maps })
     };
     specs.into_iter().map(object).collect()

@@ -1,0 +1,65 @@
+//! GAMES101 assignment 3: every `examples/games101/a3/NAME.toml` rendered by zpipe must give
+//! `NAME.png` next to it, byte for byte. The images are zpipe's own output, checked by eye
+//! against the assignment's published results when blessed.
+//!
+//! A mismatch writes the actual image under `target/tmp/games101_a3/` and names it. To accept
+//! new output (after checking it): `ZPIPE_BLESS=1 cargo test --release --test games101_a3`.
+
+mod common;
+
+use std::path::PathBuf;
+
+use common::{keep, read, render};
+
+fn examples() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../examples/games101/a3")
+}
+
+fn check(name: &str) {
+    let dir = examples();
+    let (actual, _) = render(&dir.join(format!("{name}.toml")));
+    let expected_path = dir.join(format!("{name}.png"));
+    if std::env::var_os("ZPIPE_BLESS").is_some() {
+        zpipe_io::image::write_png(&expected_path, actual.width, actual.height, &actual.rgb).unwrap();
+        return;
+    }
+    let expected = read(&expected_path);
+    if actual != expected {
+        let differing = actual.rgb.chunks_exact(3).zip(expected.rgb.chunks_exact(3)).filter(|(a, b)| a != b).count();
+        let kept = keep("games101_a3", name, &actual);
+        panic!("{name}: {differing} pixels differ from {}; actual image: {}", expected_path.display(), kept.display());
+    }
+}
+
+macro_rules! examples {
+    ($($name:ident),* $(,)?) => {
+        $(#[test] fn $name() { check(stringify!($name)); })*
+
+        #[test]
+        fn every_example_has_a_test() {
+            let tested = [$(stringify!($name)),*];
+            for entry in std::fs::read_dir(examples()).expect("read examples/games101/a3") {
+                let path = entry.expect("a folder entry").path();
+                if path.extension().is_some_and(|e| e == "toml") {
+                    let stem = path.file_stem().unwrap_or_default().to_string_lossy().into_owned();
+                    assert!(tested.contains(&stem.as_str()), "{} has no test", path.display());
+                }
+            }
+        }
+    };
+}
+
+examples!(normal, phong, texture, texture_trilinear, bump, displacement);
+
+/// The texture example is the assignment's image: its kd is the texel / 255 at the nearest
+/// texel, so it differs from the untextured Blinn-Phong cow wherever the texture is not the
+/// default brown, and the trilinear variant differs from it only slightly (filtering).
+#[test]
+fn the_filters_change_the_texture_image_only_a_little() {
+    let dir = examples();
+    let (nearest, _) = render(&dir.join("texture.toml"));
+    let (trilinear, _) = render(&dir.join("texture_trilinear.toml"));
+    let diff: u64 = nearest.rgb.iter().zip(&trilinear.rgb).map(|(&a, &b)| u64::from(a.abs_diff(b))).sum();
+    let mean = diff as f64 / nearest.rgb.len() as f64;
+    assert!(mean > 0.0 && mean < 1.0, "mean channel difference {mean}");
+}
