@@ -9,10 +9,13 @@ mod common;
 
 use std::path::PathBuf;
 
-use common::{keep, read, render};
+use common::{data_dir, keep, read, render};
+
+/// The examples folder, relative to this crate's `tests`.
+const EXAMPLES: &str = "../../../examples/games101/a3";
 
 fn examples() -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../examples/games101/a3")
+    data_dir(EXAMPLES)
 }
 
 fn check(name: &str) {
@@ -37,14 +40,7 @@ macro_rules! examples {
 
         #[test]
         fn every_example_has_a_test() {
-            let tested = [$(stringify!($name)),*];
-            for entry in std::fs::read_dir(examples()).expect("read examples/games101/a3") {
-                let path = entry.expect("a folder entry").path();
-                if path.extension().is_some_and(|e| e == "toml") {
-                    let stem = path.file_stem().unwrap_or_default().to_string_lossy().into_owned();
-                    assert!(tested.contains(&stem.as_str()), "{} has no test", path.display());
-                }
-            }
+            common::assert_every_scene_is_tested(EXAMPLES, &[$(stringify!($name)),*]);
         }
     };
 }
