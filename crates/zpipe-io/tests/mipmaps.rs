@@ -1,0 +1,68 @@
+//! The aliasing mipmaps remove, measured: `examples/textures/ground_FILTER.toml` is a
+//! checkerboard plane at a grazing angle. Far away, nearest and bilinear filtering alias (the
+//! squares turn into high-contrast moiré); trilinear filtering reads coarser mip levels and
+//! fades to the checker's average grey. Each image is also a golden next to its scene.
+//!
+//! To accept new output (after checking it): `ZPIPE_BLESS=1 cargo test --release --test mipmaps`.
+
+mod common;
+
+use common::{Image, data_dir, keep, read, render};
+
+/// The examples folder, relative to this crate's `tests`.
+const EXAMPLES: &str = "../../../examples/textures";
+
+/// The farthest rows of ground measured for aliasing.
+const FAR_ROWS: usize = 24;
+
+fn rendered(filter: &str) -> Image {
+    let dir = data_dir(EXAMPLES);
+    let name = format!("ground_{filter}");
+    let (actual, _) = render(&dir.join(format!("{name}.toml")));
+    let expected_path = dir.join(format!("{name}.png"));
+    if std::env::var_os("ZPIPE_BLESS").is_some() {
+        zpipe_io::image::write_png(&expected_path, actual.width, actual.height, &actual.rgb).unwrap();
+    } else if actual != read(&expected_path) {
+        let kept = keep("mipmaps", &name, &actual);
+        panic!("{name} differs from {}; actual image: {}", expected_path.display(), kept.display());
+    }
+    actual
+}
+
+/// Per row farthest first, the green channel of the rows that are all ground (the sky is
+/// the background colour, whose green is not 0 or 255 or near grey).
+fn far_ground_rows(image: &Image, sky: u8) -> Vec<Vec<f64>> {
+    let rows = image.rgb.chunks_exact(3 * image.width as usize);
+    let ground = rows.filter(|row| row.chunks_exact(3).all(|p| !(p[0] == 89 && p[1] == sky)));
+    ground.take(FAR_ROWS).map(|row| row.chunks_exact(3).map(|p| f64::from(p[1])).collect()).collect()
+}
+
+/// Mean absolute difference between horizontal neighbours: high-frequency energy.
+fn energy(rows: &[Vec<f64>]) -> f64 {
+    let diffs: Vec<f64> = rows.iter().flat_map(|r| r.windows(2).map(|w| (w[1] - w[0]).abs())).collect();
+    diffs.iter().sum::<f64>() / diffs.len() as f64
+}
+
+fn mean(rows: &[Vec<f64>]) -> f64 {
+    let all: Vec<f64> = rows.iter().flatten().copied().collect();
+    all.iter().sum::<f64>() / all.len() as f64
+}
+
+/// The background [0.35, 0.55, 0.85] in 8 bits: green 140 (red 89).
+const SKY_GREEN: u8 = 140;
+
+#[test]
+fn trilinear_filtering_removes_the_far_aliasing() {
+    let (nearest, bilinear, trilinear) = (rendered("nearest"), rendered("bilinear"), rendered("trilinear"));
+    let [n, b, t] = [&nearest, &bilinear, &trilinear].map(|i| far_ground_rows(i, SKY_GREEN));
+    assert_eq!(t.len(), FAR_ROWS, "the far ground is in the image");
+    let (en, eb, et) = (energy(&n), energy(&b), energy(&t));
+    // Measured when written: nearest 157.7, bilinear 144.2, trilinear 0.0 (of 255).
+    assert!(
+        et < en / 10.0 && et < eb / 10.0,
+        "high-frequency energy: nearest {en:.1}, bilinear {eb:.1}, trilinear {et:.1}"
+    );
+    // Far away the trilinear ground is the checker's average, mid grey.
+    let grey = mean(&t);
+    assert!((grey - 127.5).abs() < 6.0, "trilinear far ground mean {grey:.1}");
+}
