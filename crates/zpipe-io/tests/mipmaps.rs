@@ -66,3 +66,8 @@ fn trilinear_filtering_removes_the_far_aliasing() {
     let grey = mean(&t);
     assert!((grey - 127.5).abs() < 6.0, "trilinear far ground mean {grey:.1}");
 }
+
+#[test]
+fn every_example_has_a_test() {
+    common::assert_every_scene_is_tested(EXAMPLES, &["ground_nearest", "ground_bilinear", "ground_trilinear"]);
+}
