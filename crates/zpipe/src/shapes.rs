@@ -91,12 +91,14 @@ pub fn sphere() -> Mesh {
         .expect("valid by construction")
 }
 
-/// The square `[−1, 1]²` in the xz-plane, facing +y.
+/// The square `[−1, 1]²` in the xz-plane, facing +y, with texture coordinates
+/// `u = (x + 1)/2`, `v = (1 − z)/2` (the image upright seen from above, `−z` at the top).
 #[must_use]
 pub fn plane() -> Mesh {
     let n = PLANE_QUADS;
     let coord = |i: u32| -1.0 + 2.0 * i as f32 / n as f32;
-    let positions = (0..=n).flat_map(|j| (0..=n).map(move |i| Vec3::new(coord(i), 0.0, coord(j)))).collect();
+    let positions: Vec<Vec3> = (0..=n).flat_map(|j| (0..=n).map(move |i| Vec3::new(coord(i), 0.0, coord(j)))).collect();
+    let uvs = positions.iter().map(|p| glam::Vec2::new((p.x + 1.0) / 2.0, (1.0 - p.z) / 2.0)).collect();
     let at = |i: u32, j: u32| j * (n + 1) + i;
     let triangles: Vec<[u32; 3]> = (0..n)
         .flat_map(|j| {
@@ -106,8 +108,9 @@ pub fn plane() -> Mesh {
         })
         .collect();
     let normal_triangles = vec![[0; 3]; triangles.len()];
-    Mesh::new(positions, triangles)
+    Mesh::new(positions, triangles.clone())
         .and_then(|m| m.with_normals(vec![Vec3::Y], normal_triangles))
+        .and_then(|m| m.with_tex_coords(uvs, triangles))
         .expect("valid by construction")
 }
 
