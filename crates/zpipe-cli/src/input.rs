@@ -25,6 +25,10 @@ pub fn scene(args: &RenderArgs) -> Result<Scene, Error> {
         Some(mesh) => fitted_mesh_scene(mesh, args.memory_limit)?,
     };
     apply_overrides(&mut scene, args);
+    if args.input.is_none() && scene.render.shader.is_textured() {
+        // Decoding the cow's textures costs more than a frame, so only shaders that map them do.
+        scene.objects[0].maps = zpipe_io::meshes::default_scene_maps()?;
+    }
     Ok(scene)
 }
 

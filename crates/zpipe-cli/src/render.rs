@@ -55,9 +55,11 @@ fn check_memory(scene: &zpipe::Scene, limit: u64) -> Result<(), String> {
         return Ok(());
     }
     let (width, height) = (scene.image.width, scene.image.height);
+    let textures =
+        if estimate.textures > 0 { format!(", textures {}", Bytes(estimate.textures)) } else { String::new() };
     Err(format!(
-        "rendering {width}×{height} ({} triangles) needs about {} (image {}, geometry {}), over the memory limit of {}; \
-         raise it with --memory-limit",
+        "rendering {width}×{height} ({} triangles) needs about {} (image {}, geometry {}{textures}), over the memory \
+         limit of {}; raise it with --memory-limit",
         scene.triangle_count(),
         Bytes(estimate.total()),
         Bytes(estimate.image),

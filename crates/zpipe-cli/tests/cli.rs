@@ -68,6 +68,28 @@ fn no_arguments_renders_the_default_scene_to_output_png() {
     assert_eq!(covered, 60768, "the cow covers what it covers in llvmpipe");
 }
 
+/// GAMES101's `./Rasterizer output.png texture` (or `bump`, `displacement`) is
+/// `zpipe render --shader texture`: the default scene brings the cow's textures, and the image
+/// is the A3 example's.
+#[test]
+fn the_default_scene_maps_the_cows_textures_for_the_a3_shaders() {
+    let sandbox = Sandbox::new();
+    let examples = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../examples/games101/a3");
+    for shader in ["texture", "bump", "displacement"] {
+        let output = format!("{shader}.png");
+        let out = sandbox.run(&["render", "--shader", shader, "-o", &output]);
+        assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+        let actual = zpipe_io::image::read_png(&sandbox.path(&output)).unwrap();
+        let expected = zpipe_io::image::read_png(&examples.join(format!("{shader}.png"))).unwrap();
+        assert!(actual == expected, "--shader {shader} differs from examples/games101/a3/{shader}.png");
+    }
+    let (code, stderr) = sandbox.fail(&["--shader", "normal-map"]);
+    assert_eq!(
+        (code, stderr.trim_end()),
+        (1, "zpipe: error: object 0: shader \"normal-map\" needs material.normal_map")
+    );
+}
+
 #[test]
 fn json_reports_one_object_with_the_documented_fields() {
     let sandbox = Sandbox::new();
@@ -249,7 +271,7 @@ fn a_mesh_over_the_memory_limit_is_refused_before_it_is_loaded() {
     sandbox.write("grid.obj", &grid);
     assert_eq!(
         runtime_error(&sandbox, &["grid.obj", "--memory-limit", "1MiB"]),
-        "grid.obj: 20000 triangles need about 8.6 MiB loaded and drawn, over the memory limit of 1.0 MiB"
+        "grid.obj: 20000 triangles need about 11.6 MiB loaded and drawn, over the memory limit of 1.0 MiB"
     );
     sandbox.write("grid.toml", "[[object]]\nmesh = \"grid.obj\"\n");
     let message = runtime_error(&sandbox, &["grid.toml", "--memory-limit", "1MiB"]);

@@ -4,6 +4,7 @@
 use std::path::Path;
 use std::sync::Arc;
 
+use zpipe::shading::TextureMaps;
 use zpipe::{Object, Rotation, Scene, Transform, shapes};
 
 use crate::{Error, obj};
@@ -63,6 +64,22 @@ pub fn default_scene() -> Scene {
     scene.render.lighting = zpipe::Lighting::Games101;
     scene.render.ambient_per_light = true;
     scene
+}
+
+/// The default scene's textures, for the texture-mapping shaders: the cow's colour texture
+/// and the GAMES101 height map, read like the assignment's `Texture::getColor` (nearest
+/// texel, 8-bit values divided by 255).
+///
+/// # Errors
+/// Never in practice: the embedded images are checked by the tests.
+pub fn default_scene_maps() -> Result<TextureMaps, Error> {
+    let load = |name: &str| crate::load_texture(name, Path::new("."), zpipe::Encoding::Linear).map(Arc::new);
+    Ok(TextureMaps {
+        diffuse: Some(load("builtin:spot_texture")?),
+        height: Some(load("builtin:spot_hmap")?),
+        normal: None,
+        sampler: zpipe::Sampler::NEAREST,
+    })
 }
 
 #[cfg(test)]

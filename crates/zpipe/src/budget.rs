@@ -3,16 +3,20 @@
 //!
 //! The estimate counts what grows with the image and with the meshes: the framebuffer
 //! (colour, depth, visibility), the 8-bit output, each object's vertex buffer and shaded
-//! vertices, and the per-triangle set-up, bins and painter's order. It is an upper bound
-//! for the pipeline's own buffers, not counting what the mesh itself takes.
+//! vertices, the per-triangle set-up, bins and painter's order, and the textures with their
+//! mip chains. It is an upper bound for the pipeline's own buffers, not counting what the
+//! mesh itself takes.
 
 use std::mem::size_of;
+use std::sync::Arc;
 
 use glam::Vec3;
 
-use crate::mesh::{FlatVertex, Vertex};
+use crate::mesh::{FlatVertex, TexturedVertex, Vertex};
 use crate::scene::{Frequency, Scene};
 use crate::setup::{ScreenVertex, Source, TriangleSetup};
+use crate::shading::TexturedPoint;
+use crate::texture::Texture;
 
 /// Bytes per framebuffer pixel: linear RGB colour, depth and visibility.
 pub const FRAMEBUFFER_BYTES_PER_PIXEL: u64 = (size_of::<Vec3>() + size_of::<f32>() + size_of::<u32>()) as u64;
@@ -20,8 +24,12 @@ pub const FRAMEBUFFER_BYTES_PER_PIXEL: u64 = (size_of::<Vec3>() + size_of::<f32>
 /// Bytes per pixel of the 8-bit RGB output.
 pub const OUTPUT_BYTES_PER_PIXEL: u64 = 3;
 
-/// Bytes a shaded, stored vertex takes at most (clip position, varyings, screen vertex).
-const SHADED_VERTEX_BYTES: u64 = (16 + 2 * size_of::<Vec3>() + size_of::<ScreenVertex>()) as u64;
+/// Bytes a shaded, stored vertex takes (clip position, varyings, screen vertex) for the
+/// built-in shaders' largest varyings: position and normal, or a [`TexturedPoint`].
+const fn shaded_vertex_bytes(textured: bool) -> u64 {
+    let varyings = if textured { size_of::<TexturedPoint>() } else { 2 * size_of::<Vec3>() };
+    (16 + varyings + size_of::<ScreenVertex>()) as u64
+}
 
 /// Bytes per triangle after setup: coverage, the source of its interpolants, a bin entry
 /// (most triangles fall in one tile) and a painter's-order entry.
@@ -29,8 +37,10 @@ const TRIANGLE_BYTES: u64 =
     (size_of::<TriangleSetup>() + size_of::<Source>() + size_of::<u32>() + 2 * size_of::<u32>()) as u64;
 
 /// The most the pipeline needs per triangle of a mesh, whatever it is drawn with: three
-/// stored flat-shading vertices and the triangle's set-up, bin and order entries.
-pub const MAX_BYTES_PER_TRIANGLE: u64 = 3 * (size_of::<FlatVertex>() as u64 + SHADED_VERTEX_BYTES) + TRIANGLE_BYTES;
+/// stored texture-mapping vertices (the largest kind) and the triangle's set-up, bin and
+/// order entries.
+pub const MAX_BYTES_PER_TRIANGLE: u64 =
+    3 * (size_of::<TexturedVertex>() as u64 + shaded_vertex_bytes(true)) + TRIANGLE_BYTES;
 
 /// A byte count for people: `5.8 GiB`, `512 B`.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -56,6 +66,8 @@ pub struct MemoryEstimate {
     pub image: u64,
     /// Vertex buffers, shaded vertices and per-triangle pipeline data of every object.
     pub geometry: u64,
+    /// Texels of every texture and its mip levels, each texture counted once.
+    pub textures: u64,
 }
 
 impl MemoryEstimate {
@@ -64,26 +76,33 @@ impl MemoryEstimate {
     pub fn of(scene: &Scene) -> Self {
         let pixels = u64::from(scene.image.width) * u64::from(scene.image.height) * u64::from(scene.image.samples);
         let image = pixels * (FRAMEBUFFER_BYTES_PER_PIXEL + OUTPUT_BYTES_PER_PIXEL);
-        let flat = scene.render.frequency == Frequency::Flat;
+        let textured = scene.render.shader.is_textured();
+        let flat = scene.render.frequency == Frequency::Flat && !textured;
         // At worst three vertices per triangle (face normals, flat shading), each stored.
-        let vertex = if flat { size_of::<FlatVertex>() } else { size_of::<Vertex>() } as u64;
-        let per_triangle = 3 * (vertex + SHADED_VERTEX_BYTES) + TRIANGLE_BYTES;
+        let vertex = match (textured, flat) {
+            (true, _) => size_of::<TexturedVertex>(),
+            (false, true) => size_of::<FlatVertex>(),
+            (false, false) => size_of::<Vertex>(),
+        } as u64;
+        let per_triangle = 3 * (vertex + shaded_vertex_bytes(textured)) + TRIANGLE_BYTES;
         debug_assert!(per_triangle <= MAX_BYTES_PER_TRIANGLE);
         let geometry = scene.objects.iter().map(|o| o.mesh.triangles().len() as u64 * per_triangle).sum();
-        Self { image, geometry }
+        let mut textures: Vec<&Arc<Texture>> =
+            scene.objects.iter().flat_map(|o| [&o.maps.diffuse, &o.maps.height, &o.maps.normal]).flatten().collect();
+        textures.sort_by_key(|t| Arc::as_ptr(t));
+        textures.dedup_by(|a, b| Arc::ptr_eq(a, b));
+        Self { image, geometry, textures: textures.iter().map(|t| t.bytes()).sum() }
     }
 
     /// The whole estimate.
     #[must_use]
     pub fn total(&self) -> u64 {
-        self.image + self.geometry
+        self.image + self.geometry + self.textures
     }
 }
 
 #[cfg(test)]
 mod tests {
-    use std::sync::Arc;
-
     use super::*;
     use crate::{Object, shapes};
 
@@ -93,5 +112,15 @@ mod tests {
         (scene.image.width, scene.image.height) = (1920, 1080);
         assert_eq!(MemoryEstimate::of(&scene).image, 1920 * 1080 * 23);
         assert!(MemoryEstimate::of(&scene).geometry > 0);
+    }
+
+    #[test]
+    fn textures_count_once_with_their_mip_chains() {
+        let texture = Arc::new(Texture::new(4, 4, vec![Vec3::ONE; 16]).unwrap());
+        let mut object = Object::new(Arc::new(shapes::plane()));
+        (object.maps.diffuse, object.maps.height) = (Some(Arc::clone(&texture)), Some(Arc::clone(&texture)));
+        let scene = Scene::new(vec![object.clone(), object]);
+        // 16 + 4 + 1 texels of 12 bytes.
+        assert_eq!(MemoryEstimate::of(&scene).textures, 21 * 12);
     }
 }
