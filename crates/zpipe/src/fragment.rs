@@ -140,7 +140,11 @@ pub fn shade_tile<'t, S: Shader + 't>(
             let e = v.edges.map(|edge| edge.at(pixel_centre(i64::from(x)), pixel_centre(i64::from(y))));
             let fragment = fragment_at((v.tri, &v.attrs), e, (x, y));
             let draw = v.attrs.draw;
-            let b = batch.get_or_insert(Batch { draw, fragments: [fragment; LANES], offsets: [0; LANES], len: 0 });
+            // Built only for the first fragment: a batch is several hundred bytes to copy.
+            let b = match &mut batch {
+                Some(b) => b,
+                None => batch.insert(Batch { draw, fragments: [fragment; LANES], offsets: [0; LANES], len: 0 }),
+            };
             if b.draw != draw || b.len == LANES {
                 flush(b, tile.color);
                 b.draw = draw;

@@ -51,6 +51,10 @@ impl Wrap {
     /// Texel index `i` of a row or column of `n` texels, brought into `0..n`.
     #[inline]
     fn index(self, i: i64, n: i64) -> usize {
+        // Inside the image every mode is the identity; skip the division.
+        if (0..n).contains(&i) {
+            return i as usize;
+        }
         let i = match self {
             Self::Repeat => i.rem_euclid(n),
             Self::Clamp => i.clamp(0, n - 1),

@@ -10,8 +10,7 @@ use std::sync::Arc;
 use glam::{Mat3, Vec2, Vec3};
 
 use super::BlinnPhong;
-use super::real::V3;
-use super::textured::{TexturedPoint, TexturedSurface};
+use super::textured::{TexturedPoint, TexturedSurface, lit_many, lit_one};
 use crate::texture::{Filter, Sampler, Texture};
 
 /// GAMES101's bump scale `kh`.
@@ -59,10 +58,19 @@ fn diffuse_at(texture: Option<&Texture>, sampler: Sampler, p: &TexturedPoint, fa
     texture.map_or(fallback, |t| t.sample(sampler, p.uv, p.duv))
 }
 
+impl TextureColor {
+    fn inputs(&self, p: &TexturedPoint) -> (Vec3, Vec3, Vec3) {
+        (p.position, p.normal, diffuse_at(self.diffuse.as_deref(), self.sampler, p, self.lighting.material.kd))
+    }
+}
+
 impl TexturedSurface for TextureColor {
     fn shade(&self, p: &TexturedPoint) -> Vec3 {
-        let kd = diffuse_at(self.diffuse.as_deref(), self.sampler, p, self.lighting.material.kd);
-        self.lighting.shade_with_kd(V3::from(p.position), V3::from(p.normal), V3::from(kd)).into()
+        lit_one(&self.lighting, self.inputs(p))
+    }
+
+    fn shade_many(&self, points: &[TexturedPoint], colors: &mut [Vec3]) {
+        lit_many(&self.lighting, points, |p| self.inputs(p), colors);
     }
 }
 
@@ -131,12 +139,20 @@ pub struct Displacement {
     pub lighting: BlinnPhong,
 }
 
+impl Displacement {
+    fn inputs(&self, p: &TexturedPoint) -> (Vec3, Vec3, Vec3) {
+        let (n, h) = self.height.perturb(p);
+        (p.position + GAMES101_KN * p.normal * h, n, self.lighting.material.kd)
+    }
+}
+
 impl TexturedSurface for Displacement {
     fn shade(&self, p: &TexturedPoint) -> Vec3 {
-        let (n, h) = self.height.perturb(p);
-        let position = p.position + GAMES101_KN * p.normal * h;
-        let kd = V3::splat(self.lighting.material.kd);
-        self.lighting.shade_with_kd(V3::from(position), V3::from(n), kd).into()
+        lit_one(&self.lighting, self.inputs(p))
+    }
+
+    fn shade_many(&self, points: &[TexturedPoint], colors: &mut [Vec3]) {
+        lit_many(&self.lighting, points, |p| self.inputs(p), colors);
     }
 }
 
@@ -155,20 +171,30 @@ pub struct NormalMapped {
     pub sampler: Sampler,
 }
 
-impl TexturedSurface for NormalMapped {
-    fn shade(&self, p: &TexturedPoint) -> Vec3 {
+impl NormalMapped {
+    fn inputs(&self, p: &TexturedPoint) -> (Vec3, Vec3, Vec3) {
         let n = self.normal.as_deref().map_or(p.normal, |map| {
             let texel = map.sample(self.sampler, p.uv, p.duv) * 2.0 - Vec3::ONE;
             (p.tangent_frame() * texel).try_normalize().unwrap_or(p.normal)
         });
-        let kd = diffuse_at(self.diffuse.as_deref(), self.sampler, p, self.lighting.material.kd);
-        self.lighting.shade_with_kd(V3::from(p.position), V3::from(n), V3::from(kd)).into()
+        (p.position, n, diffuse_at(self.diffuse.as_deref(), self.sampler, p, self.lighting.material.kd))
+    }
+}
+
+impl TexturedSurface for NormalMapped {
+    fn shade(&self, p: &TexturedPoint) -> Vec3 {
+        lit_one(&self.lighting, self.inputs(p))
+    }
+
+    fn shade_many(&self, points: &[TexturedPoint], colors: &mut [Vec3]) {
+        lit_many(&self.lighting, points, |p| self.inputs(p), colors);
     }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::shading::real::V3;
     use crate::texture::Wrap;
 
     fn point(normal: Vec3, uv: Vec2) -> TexturedPoint {
@@ -210,16 +236,62 @@ mod tests {
         }
     }
 
-    #[test]
-    fn a_flat_normal_map_reproduces_the_interpolated_normal() {
-        let flat = Arc::new(Texture::new(1, 1, vec![Vec3::new(0.5, 0.5, 1.0)]).unwrap());
-        let lighting = BlinnPhong {
+    fn games101_lighting() -> BlinnPhong {
+        BlinnPhong {
             material: crate::Material::default(),
             lights: crate::PointLight::GAMES101.to_vec(),
             viewer: Vec3::new(0.0, 0.0, 10.0),
             ambient: Vec3::splat(10.0),
             ambient_per_light: true,
-        };
+        }
+    }
+
+    #[test]
+    fn eight_at_a_time_gives_the_bits_of_one_at_a_time() {
+        let map = grey(&[0.1, 0.9, 0.4, 0.7, 0.3, 0.5, 0.8, 0.2, 0.6], 3);
+        let sampler = Sampler::BILINEAR;
+        let lighting = games101_lighting();
+        let points: Vec<TexturedPoint> = (0..13)
+            .map(|i| {
+                let t = i as f32 / 13.0;
+                let mut p = point(Vec3::new(t - 0.5, 0.6, 0.7).normalize(), Vec2::new(t, 1.0 - t * t));
+                p.position = Vec3::new(t, -t, 2.0 * t);
+                p
+            })
+            .collect();
+        // Each shades `points` many at a time into the buffer and returns them one at a time.
+        type Both<'a> = &'a dyn Fn(&[TexturedPoint], &mut [Vec3]) -> Vec<Vec3>;
+        let surfaces: [Both; 3] = [
+            &|ps, out| {
+                let s = TextureColor { lighting: lighting.clone(), diffuse: Some(map.clone()), sampler };
+                s.shade_many(ps, out);
+                ps.iter().map(|p| s.shade(p)).collect()
+            },
+            &|ps, out| {
+                let height = HeightMap { texture: Some(map.clone()), sampler };
+                let s = Displacement { height, lighting: lighting.clone() };
+                s.shade_many(ps, out);
+                ps.iter().map(|p| s.shade(p)).collect()
+            },
+            &|ps, out| {
+                let (normal, diffuse) = (Some(map.clone()), Some(map.clone()));
+                let s = NormalMapped { lighting: lighting.clone(), normal, diffuse, sampler };
+                s.shade_many(ps, out);
+                ps.iter().map(|p| s.shade(p)).collect()
+            },
+        ];
+        for (k, surface) in surfaces.iter().enumerate() {
+            let mut many = vec![Vec3::ZERO; points.len()];
+            let one = surface(&points, &mut many);
+            let bits = |v: &[Vec3]| v.iter().flat_map(|c| c.to_array().map(f32::to_bits)).collect::<Vec<_>>();
+            assert_eq!(bits(&many), bits(&one), "surface {k}");
+        }
+    }
+
+    #[test]
+    fn a_flat_normal_map_reproduces_the_interpolated_normal() {
+        let flat = Arc::new(Texture::new(1, 1, vec![Vec3::new(0.5, 0.5, 1.0)]).unwrap());
+        let lighting = games101_lighting();
         let mapped =
             NormalMapped { lighting: lighting.clone(), normal: Some(flat), diffuse: None, sampler: Sampler::NEAREST };
         let p = point(Vec3::new(0.0, 0.6, 0.8), Vec2::splat(0.5));

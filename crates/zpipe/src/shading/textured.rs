@@ -1,12 +1,14 @@
 //! Texture-mapped shading, per pixel: a [`TexturedSurface`] sees the interpolated texture
 //! coordinate, its screen-space derivatives (for the mip level) and the tangent frame.
 //!
-//! These shaders are scalar: a texture fetch is a gather, which eight SIMD lanes cannot do
-//! faster than eight scalar fetches, and the surfaces below are dominated by their fetches.
+//! Texture fetches are scalar (a gather, which eight SIMD lanes cannot do faster than eight
+//! scalar loads); the lighting after them runs eight pixels at a time ([`lit_many`]).
 
 use glam::{Mat3, Vec2, Vec3, Vec4};
+use wide::f32x8;
 
-use super::{Spaces, clamp01};
+use super::real::{LANES, V3};
+use super::{BlinnPhong, Spaces, clamp01};
 use crate::mesh::TexturedVertex;
 use crate::shader::{ClipVertex, Fragment, Shader, Varyings};
 
@@ -74,6 +76,37 @@ impl TexturedPoint {
 pub trait TexturedSurface: Sync {
     /// The linear RGB colour at `point` (unit normal), before clamping.
     fn shade(&self, point: &TexturedPoint) -> Vec3;
+
+    /// [`TexturedSurface::shade`] for many points: `colors[i]` for `points[i]`. An override
+    /// (fetch texels one by one, light eight at a time) must give the same bits.
+    fn shade_many(&self, points: &[TexturedPoint], colors: &mut [Vec3]) {
+        points.iter().zip(colors).for_each(|(p, c)| *c = self.shade(p));
+    }
+}
+
+/// Blinn-Phong for many points at once, eight lanes at a time: `colors[i]` is
+/// `lighting.shade_with_kd` of `inputs(points[i])` = (position, unit normal, kd), with the
+/// bits of the scalar call.
+pub(super) fn lit_many(
+    lighting: &BlinnPhong,
+    points: &[TexturedPoint],
+    inputs: impl Fn(&TexturedPoint) -> (Vec3, Vec3, Vec3),
+    colors: &mut [Vec3],
+) {
+    for (batch, out) in points.chunks(LANES).zip(colors.chunks_mut(LANES)) {
+        let (mut positions, mut normals, mut kds) = ([Vec3::ZERO; LANES], [Vec3::ZERO; LANES], [Vec3::ZERO; LANES]);
+        for (i, p) in batch.iter().enumerate() {
+            (positions[i], normals[i], kds[i]) = inputs(p);
+        }
+        let gather = V3::<f32x8>::gather;
+        let shaded = lighting.shade_with_kd(gather(&positions), gather(&normals), gather(&kds));
+        out.iter_mut().enumerate().for_each(|(i, c)| *c = shaded.lane(i));
+    }
+}
+
+/// [`lit_many`] for one point.
+pub(super) fn lit_one(lighting: &BlinnPhong, (position, normal, kd): (Vec3, Vec3, Vec3)) -> Vec3 {
+    lighting.shade_with_kd(V3::from(position), V3::from(normal), V3::from(kd)).into()
 }
 
 /// Texture-mapped shading: position, normal, texture coordinate and tangent interpolated,
@@ -110,7 +143,22 @@ impl<S: TexturedSurface> Shader for Textured<S> {
     }
 
     fn fragment(&self, f: &Fragment<TexturedPoint>) -> Option<Vec3> {
-        let point = TexturedPoint { normal: f.varyings.normal.normalize(), ..f.varyings };
-        Some(clamp01(self.surface.shade(&point)))
+        Some(clamp01(self.surface.shade(&surface_point(f))))
     }
+
+    /// Up to [`LANES`] fragments; the same bits as [`Textured::fragment`] per fragment.
+    fn fragments(&self, fragments: &[Fragment<TexturedPoint>], colors: &mut [Vec3]) {
+        let mut points = [surface_point(&fragments[0]); LANES];
+        for (batch, out) in fragments.chunks(LANES).zip(colors.chunks_mut(LANES)) {
+            batch.iter().zip(&mut points).for_each(|(f, p)| *p = surface_point(f));
+            self.surface.shade_many(&points[..batch.len()], out);
+            out.iter_mut().for_each(|c| *c = clamp01(*c));
+        }
+    }
+}
+
+/// What a surface sees of a fragment: its varyings with the normal made unit length.
+#[inline]
+fn surface_point(f: &Fragment<TexturedPoint>) -> TexturedPoint {
+    TexturedPoint { normal: f.varyings.normal.normalize(), ..f.varyings }
 }
