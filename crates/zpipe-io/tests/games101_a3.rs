@@ -45,7 +45,7 @@ macro_rules! examples {
     };
 }
 
-examples!(normal, phong, texture, texture_trilinear, bump, displacement);
+examples!(normal, phong, texture, texture_trilinear, bump, displacement, normal_map);
 
 /// The texture example is the assignment's image: its kd is the texel / 255 at the nearest
 /// texel, so it differs from the untextured Blinn-Phong cow wherever the texture is not the

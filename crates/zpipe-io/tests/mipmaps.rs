@@ -1,7 +1,8 @@
 //! The aliasing mipmaps remove, measured: `examples/textures/ground_FILTER.toml` is a
 //! checkerboard plane at a grazing angle. Far away, nearest and bilinear filtering alias (the
 //! squares turn into high-contrast moiré); trilinear filtering reads coarser mip levels and
-//! fades to the checker's average grey. Each image is also a golden next to its scene.
+//! fades to the checker's average grey. Each image is also a golden next to its scene, as is
+//! `wrap_modes.toml` (clamp, repeat and mirror side by side).
 //!
 //! To accept new output (after checking it): `ZPIPE_BLESS=1 cargo test --release --test mipmaps`.
 
@@ -16,14 +17,18 @@ const EXAMPLES: &str = "../../../examples/textures";
 const FAR_ROWS: usize = 24;
 
 fn rendered(filter: &str) -> Image {
+    golden(&format!("ground_{filter}"))
+}
+
+/// `examples/textures/NAME.toml` rendered, checked against (or blessed into) `NAME.png`.
+fn golden(name: &str) -> Image {
     let dir = data_dir(EXAMPLES);
-    let name = format!("ground_{filter}");
     let (actual, _) = render(&dir.join(format!("{name}.toml")));
     let expected_path = dir.join(format!("{name}.png"));
     if std::env::var_os("ZPIPE_BLESS").is_some() {
         zpipe_io::image::write_png(&expected_path, actual.width, actual.height, &actual.rgb).unwrap();
     } else if actual != read(&expected_path) {
-        let kept = keep("mipmaps", &name, &actual);
+        let kept = keep("mipmaps", name, &actual);
         panic!("{name} differs from {}; actual image: {}", expected_path.display(), kept.display());
     }
     actual
@@ -67,7 +72,14 @@ fn trilinear_filtering_removes_the_far_aliasing() {
     assert!((grey - 127.5).abs() < 6.0, "trilinear far ground mean {grey:.1}");
 }
 
+/// Clamp, repeat and mirror side by side (checked by eye when blessed).
+#[test]
+fn wrap_modes() {
+    golden("wrap_modes");
+}
+
 #[test]
 fn every_example_has_a_test() {
-    common::assert_every_scene_is_tested(EXAMPLES, &["ground_nearest", "ground_bilinear", "ground_trilinear"]);
+    let tested = ["ground_nearest", "ground_bilinear", "ground_trilinear", "wrap_modes"];
+    common::assert_every_scene_is_tested(EXAMPLES, &tested);
 }
