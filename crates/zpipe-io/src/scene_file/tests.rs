@@ -449,3 +449,60 @@ fn every_object_names_an_existing_mesh() {
         ),
     ]);
 }
+
+const SPOT: &str = "[[object]]\nmesh = \"builtin:spot\"\n";
+
+#[test]
+fn texture_keys_load_each_image_once_and_set_the_sampler() {
+    let text = format!(
+        "[render]\nshader = \"displacement\"\n{SPOT}[object.material]\ntexture = \"builtin:spot_texture\"\n\
+         height_map = \"builtin:spot_hmap\"\nfilter = \"bilinear\"\nwrap = \"mirror\"\n\
+         {SPOT}[object.material]\nheight_map = \"builtin:spot_hmap\"\n"
+    );
+    let scene = parse(&text).unwrap();
+    let (a, b) = (&scene.objects[0].maps, &scene.objects[1].maps);
+    assert_eq!(a.sampler, zpipe::Sampler::BILINEAR.with_wrap(zpipe::Wrap::Mirror));
+    assert_eq!(b.sampler, zpipe::Sampler::TRILINEAR, "the default");
+    assert_eq!(a.diffuse.as_ref().map(|t| (t.width(), t.height())), Some((1024, 1024)));
+    assert!(Arc::ptr_eq(a.height.as_ref().unwrap(), b.height.as_ref().unwrap()), "one image, loaded once");
+    assert!(b.diffuse.is_none() && b.normal.is_none());
+}
+
+#[test]
+fn texture_paths_start_at_the_scene_files_folder_and_srgb_decodes() {
+    // A 1 × 1 PNG of grey 188, written by zpipe's own encoder.
+    let dir = tempfile::tempdir().unwrap();
+    let png = dir.path().join("grey.png");
+    crate::image::write_png(&png, 1, 1, &[188, 188, 188]).unwrap();
+    let bytes = fs::read(&png).unwrap();
+    let scene_text = format!("{SPOT}[object.material]\ntexture = \"../grey.png\"\ntexture_encoding = \"srgb\"\n");
+    let (_keep, scene) = folder_with(&scene_text, &[]);
+    fs::write(scene.parent().unwrap().parent().unwrap().join("grey.png"), bytes).unwrap();
+    let loaded = load_scene(&scene).unwrap();
+    let texel = loaded.objects[0].maps.diffuse.as_ref().unwrap().texel(0, 0, 0);
+    assert!((texel - Vec3::splat(0.5)).abs().max_element() < 3e-3, "{texel}");
+}
+
+#[test]
+fn bad_texture_keys_name_the_key() {
+    check_errors(&[
+        (
+            &format!("{SPOT}[object.material]\ntexture = 3"),
+            "[[object]] #1.material.texture: expected a non-empty string (a PNG or JPEG path, or builtin:NAME), \
+             got an integer (3)",
+        ),
+        (
+            &format!("{SPOT}[object.material]\nnormal_map = \"builtin:bricks\""),
+            "[[object]] #1.material.normal_map: no such built-in texture \"builtin:bricks\" (built-ins: spot_texture, \
+             spot_hmap)",
+        ),
+        (
+            &format!("{SPOT}[object.material]\nwrap = \"tile\""),
+            "[[object]] #1.material.wrap: expected one of \"repeat\", \"clamp\", \"mirror\", got \"tile\"",
+        ),
+        (
+            &format!("[render]\nshader = \"texture\"\n{SPOT}"),
+            "[[object]] #1.material.texture: missing (shader \"texture\" maps it)",
+        ),
+    ]);
+}
