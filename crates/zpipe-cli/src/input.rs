@@ -37,6 +37,10 @@ pub fn scene_or(args: &SceneArgs, default: impl FnOnce() -> Result<Scene, Error>
         scene.image.width = ((f64::from(height) * aspect).round() as u32).clamp(1, MAX_IMAGE_SIZE);
     }
     apply_overrides(&mut scene, args);
+    if args.input.is_none() && scene.render.shader.is_textured() {
+        // Decoding the cow's textures costs more than a frame, so only shaders that map them do.
+        scene.objects[0].maps = zpipe_io::meshes::default_scene_maps()?;
+    }
     Ok(scene)
 }
 

@@ -3,17 +3,20 @@
 //!
 //! The estimate counts what grows with the image and with the meshes: the framebuffer
 //! (colour, depth, visibility), the 8-bit output, each object's vertex buffer and shaded
-//! vertices, and the per-triangle set-up, bins and painter's order. It is an upper bound
-//! for the pipeline's own buffers, not counting what the mesh itself takes.
+//! vertices, the per-triangle set-up, bins and painter's order, and the textures with their
+//! mip chains. It is an upper bound for the pipeline's own buffers, not counting what the
+//! mesh itself takes.
 
 use std::mem::size_of;
+use std::sync::Arc;
 
 use glam::Vec3;
 
-use crate::mesh::{FlatVertex, Vertex};
+use crate::mesh::{FlatVertex, TexturedVertex, Vertex};
 use crate::scene::{Frequency, Scene, ShaderKind};
 use crate::setup::{ScreenVertex, Source, TriangleSetup};
-use crate::shading::WireVertex;
+use crate::shading::{TexturedPoint, WireVertex};
+use crate::texture::Texture;
 
 /// Bytes per framebuffer pixel: linear RGB colour, depth and visibility.
 pub const FRAMEBUFFER_BYTES_PER_PIXEL: u64 = (size_of::<Vec3>() + size_of::<f32>() + size_of::<u32>()) as u64;
@@ -30,10 +33,11 @@ const fn shaded_vertex_bytes(varyings: usize) -> u64 {
     (16 + varyings + size_of::<ScreenVertex>()) as u64
 }
 
-/// The varyings of the built-in shaders: at most two vectors (position and normal), and the
-/// wireframe's three edge lines.
+/// The varyings of the built-in shaders: at most two vectors (position and normal), the
+/// wireframe's three edge lines, and a texture-mapping [`TexturedPoint`].
 const SURFACE_VARYINGS: usize = 2 * size_of::<Vec3>();
 const WIRE_VARYINGS: usize = 3 * size_of::<Vec3>();
+const TEXTURED_VARYINGS: usize = size_of::<TexturedPoint>();
 
 /// Bytes per triangle after setup: coverage, the source of its interpolants, a bin entry
 /// (most triangles fall in one tile) and a painter's-order entry.
@@ -41,9 +45,13 @@ const TRIANGLE_BYTES: u64 =
     (size_of::<TriangleSetup>() + size_of::<Source>() + size_of::<u32>() + 2 * size_of::<u32>()) as u64;
 
 /// The most the pipeline needs per triangle of a mesh, whatever it is drawn with: three
-/// stored wireframe vertices (the largest) and the triangle's set-up, bin and order entries.
-pub const MAX_BYTES_PER_TRIANGLE: u64 =
-    3 * (size_of::<WireVertex>() as u64 + shaded_vertex_bytes(WIRE_VARYINGS)) + TRIANGLE_BYTES;
+/// stored vertices of the largest kind (wireframe or texture-mapping) and the triangle's
+/// set-up, bin and order entries.
+pub const MAX_BYTES_PER_TRIANGLE: u64 = {
+    let wire = size_of::<WireVertex>() as u64 + shaded_vertex_bytes(WIRE_VARYINGS);
+    let textured = size_of::<TexturedVertex>() as u64 + shaded_vertex_bytes(TEXTURED_VARYINGS);
+    3 * if wire > textured { wire } else { textured } + TRIANGLE_BYTES
+};
 
 /// A byte count for people: `5.8 GiB`, `512 B`.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -69,6 +77,8 @@ pub struct MemoryEstimate {
     pub image: u64,
     /// Vertex buffers, shaded vertices and per-triangle pipeline data of every object.
     pub geometry: u64,
+    /// Texels of every texture and its mip levels, each texture counted once.
+    pub textures: u64,
 }
 
 impl MemoryEstimate {
@@ -82,26 +92,29 @@ impl MemoryEstimate {
         // At worst three vertices per triangle (face normals, flat shading, wireframe), each stored.
         let (vertex, varyings) = match (scene.render.shader, scene.render.frequency) {
             (ShaderKind::Wireframe, _) => (size_of::<WireVertex>(), WIRE_VARYINGS),
+            (shader, _) if shader.is_textured() => (size_of::<TexturedVertex>(), TEXTURED_VARYINGS),
             (_, Frequency::Flat) => (size_of::<FlatVertex>(), SURFACE_VARYINGS),
             _ => (size_of::<Vertex>(), SURFACE_VARYINGS),
         };
         let per_triangle = 3 * (vertex as u64 + shaded_vertex_bytes(varyings)) + TRIANGLE_BYTES;
         debug_assert!(per_triangle <= MAX_BYTES_PER_TRIANGLE);
         let geometry = scene.objects.iter().map(|o| o.mesh.triangles().len() as u64 * per_triangle).sum();
-        Self { image, geometry }
+        let mut textures: Vec<&Arc<Texture>> =
+            scene.objects.iter().flat_map(|o| [&o.maps.diffuse, &o.maps.height, &o.maps.normal]).flatten().collect();
+        textures.sort_by_key(|t| Arc::as_ptr(t));
+        textures.dedup_by(|a, b| Arc::ptr_eq(a, b));
+        Self { image, geometry, textures: textures.iter().map(|t| t.bytes()).sum() }
     }
 
     /// The whole estimate.
     #[must_use]
     pub fn total(&self) -> u64 {
-        self.image + self.geometry
+        self.image + self.geometry + self.textures
     }
 }
 
 #[cfg(test)]
 mod tests {
-    use std::sync::Arc;
-
     use super::*;
     use crate::{Object, shapes};
 
@@ -123,13 +136,23 @@ mod tests {
     #[test]
     fn no_shader_needs_more_than_the_maximum_per_triangle() {
         let mut scene = Scene::new(vec![Object::new(Arc::new(shapes::cube()))]);
+        let mut largest = 0;
         for &(_, shader) in ShaderKind::NAMES {
             for &(_, frequency) in Frequency::NAMES {
                 (scene.render.shader, scene.render.frequency) = (shader, frequency);
-                assert!(MemoryEstimate::of(&scene).geometry <= 12 * MAX_BYTES_PER_TRIANGLE);
+                largest = largest.max(MemoryEstimate::of(&scene).geometry);
             }
         }
-        scene.render.shader = ShaderKind::Wireframe;
-        assert_eq!(MemoryEstimate::of(&scene).geometry, 12 * MAX_BYTES_PER_TRIANGLE, "the wireframe is the largest");
+        assert_eq!(largest, 12 * MAX_BYTES_PER_TRIANGLE, "the maximum is some shader's");
+    }
+
+    #[test]
+    fn textures_count_once_with_their_mip_chains() {
+        let texture = Arc::new(Texture::new(4, 4, vec![Vec3::ONE; 16]).unwrap());
+        let mut object = Object::new(Arc::new(shapes::plane()));
+        (object.maps.diffuse, object.maps.height) = (Some(Arc::clone(&texture)), Some(Arc::clone(&texture)));
+        let scene = Scene::new(vec![object.clone(), object]);
+        // 16 + 4 + 1 texels of 12 bytes.
+        assert_eq!(MemoryEstimate::of(&scene).textures, 21 * 12);
     }
 }

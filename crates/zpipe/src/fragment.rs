@@ -33,7 +33,11 @@ pub type Shadeable<'a, V> = (&'a TriangleSetup, &'a Interpolants<V>);
 #[inline]
 fn fragment_at<V: Varyings>((tri, attrs): Shadeable<'_, V>, e: [i64; 3], (x, y): (u32, u32)) -> Fragment<V> {
     let b = tri.barycentrics(e);
-    let varyings = V::interpolate(&attrs.varyings, attrs.perspective_weights(b));
+    let mut varyings = V::interpolate(&attrs.varyings, attrs.perspective_weights(b));
+    if V::DERIVATIVES {
+        let dw = attrs.perspective_weight_derivatives(b, tri.barycentric_gradients());
+        varyings = varyings.with_derivatives(&attrs.varyings, dw);
+    }
     Fragment { x, y, depth: tri.depth_at(b), front_facing: attrs.front_facing, varyings }
 }
 
@@ -267,8 +271,11 @@ where
         let e = v.edges.map(|edge| edge.at(at[0], at[1]));
         let fragment = fragment_at((v.tri, &v.attrs), e, xy);
         let draw = v.attrs.draw;
-        let b =
-            self.batch.get_or_insert(Batch { draw, fragments: [fragment; LANES], targets: [(0, 0); LANES], len: 0 });
+        // Built only for the first fragment: a batch is several hundred bytes to copy.
+        let b = match &mut self.batch {
+            Some(b) => b,
+            None => self.batch.insert(Batch { draw, fragments: [fragment; LANES], targets: [(0, 0); LANES], len: 0 }),
+        };
         if b.draw != draw || b.len == LANES {
             self.shaded += b.flush((self.shader)(b.draw), colors);
             b.draw = draw;

@@ -52,6 +52,7 @@ pub mod shader;
 pub mod shading;
 pub mod shapes;
 pub mod state;
+pub mod texture;
 pub mod transform;
 pub mod vertex;
 
@@ -68,4 +69,5 @@ pub use scene::{Frequency, ImageSettings, Lighting, Object, RenderSettings, Scen
 pub use shader::{ClipVertex, Flat, Fragment, Shader, Varyings};
 pub use shading::{DirectionalLight, Light, Material, PointLight};
 pub use state::{Antialias, Clear, CullMode, DepthMode, RasterState};
+pub use texture::{Filter, Sampler, Texture, TextureError, Wrap};
 pub use transform::{Rotation, Transform};

@@ -9,8 +9,9 @@ use crate::animation::{Animation, Orbit};
 use crate::camera::Camera;
 use crate::mesh::{Mesh, NormalsMode};
 use crate::resolve::Encoding;
-use crate::shading::{Light, Material};
+use crate::shading::{Light, Material, TextureMaps};
 use crate::state::{Antialias, CullMode};
+use crate::texture::{Filter, Wrap};
 use crate::transform::Transform;
 
 /// How hidden surfaces are removed.
@@ -38,6 +39,24 @@ pub enum ShaderKind {
     Unlit,
     /// The triangles' edges in the material's `kd`, unlit, the interiors not drawn.
     Wireframe,
+    /// Blinn-Phong with `kd` from the object's texture (GAMES101 A3 `texture`); per pixel.
+    Texture,
+    /// The normal bumped by the height map, as a colour (GAMES101 A3 `bump`); per pixel.
+    Bump,
+    /// The shading point moved along the normal by the height map and Blinn-Phong with the
+    /// bumped normal (GAMES101 A3 `displacement`); per pixel.
+    Displacement,
+    /// Blinn-Phong with the normal from a tangent-space normal map and `kd` from the texture
+    /// if there is one; per pixel.
+    NormalMap,
+}
+
+impl ShaderKind {
+    /// Whether the shader maps textures, and so always shades per pixel.
+    #[must_use]
+    pub fn is_textured(self) -> bool {
+        matches!(self, Self::Texture | Self::Bump | Self::Displacement | Self::NormalMap)
+    }
 }
 
 /// Where the surface function is evaluated.
@@ -86,7 +105,17 @@ macro_rules! named {
 }
 
 named!(Visibility { "z-buffer" => ZBuffer, "painter" => Painter });
-named!(ShaderKind { "blinn-phong" => BlinnPhong, "normal" => Normal, "depth" => Depth, "unlit" => Unlit, "wireframe" => Wireframe });
+named!(ShaderKind {
+    "blinn-phong" => BlinnPhong,
+    "normal" => Normal,
+    "depth" => Depth,
+    "unlit" => Unlit,
+    "wireframe" => Wireframe,
+    "texture" => Texture,
+    "bump" => Bump,
+    "displacement" => Displacement,
+    "normal-map" => NormalMap,
+});
 named!(Frequency { "flat" => Flat, "gouraud" => Gouraud, "phong" => Phong });
 named!(Lighting { "world" => World, "games101" => Games101 });
 named!(CullMode { "none" => None, "back" => Back, "front" => Front });
@@ -94,6 +123,8 @@ named!(NormalsMode { "auto" => Auto, "file" => File, "face" => Face, "smooth" =>
 named!(Encoding { "linear" => Linear, "srgb" => Srgb });
 named!(Antialias { "msaa" => Msaa, "ssaa" => Ssaa });
 named!(Orbit { "object" => Object, "camera" => Camera });
+named!(Filter { "nearest" => Nearest, "bilinear" => Bilinear, "trilinear" => Trilinear });
+named!(Wrap { "repeat" => Repeat, "clamp" => Clamp, "mirror" => Mirror });
 
 /// The output image.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -166,13 +197,21 @@ pub struct Object {
     pub normals: NormalsMode,
     /// Reflection coefficients.
     pub material: Material,
+    /// Textures, for the texture-mapping shaders.
+    pub maps: TextureMaps,
 }
 
 impl Object {
-    /// `mesh` untransformed, with automatic normals and the default material.
+    /// `mesh` untransformed, with automatic normals, the default material and no textures.
     #[must_use]
     pub fn new(mesh: Arc<Mesh>) -> Self {
-        Self { mesh, transform: Transform::default(), normals: NormalsMode::Auto, material: Material::default() }
+        Self {
+            mesh,
+            transform: Transform::default(),
+            normals: NormalsMode::Auto,
+            material: Material::default(),
+            maps: TextureMaps::default(),
+        }
     }
 }
 

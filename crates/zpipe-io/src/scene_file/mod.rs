@@ -21,10 +21,12 @@ use zpipe::{
 };
 
 use self::fields::{Context, Field, Range, Section, show_vec};
+use self::maps::{MapSpecs, TextureLoader, check_shader_maps, map_specs};
 use crate::meshes::{BUILTIN_MESHES, BUILTIN_PREFIX, load_parts_within};
 use crate::{Error, MaterialSource};
 
 mod fields;
+mod maps;
 
 type Result<T> = std::result::Result<T, Error>;
 
@@ -38,7 +40,8 @@ const LIGHT_KEYS: &[&str] = &["type", "position", "direction", "intensity"];
 const LIGHT_TYPES: &[(&str, LightType)] = &[("point", LightType::Point), ("directional", LightType::Directional)];
 const OBJECT_KEYS: &[&str] = &["mesh", "scale", "rotate", "translate", "normals", "material"];
 const ROTATE_KEYS: &[&str] = &["axis", "degrees"];
-const MATERIAL_KEYS: &[&str] = &["ka", "kd", "ks", "shininess"];
+const MATERIAL_KEYS: &[&str] =
+    &["ka", "kd", "ks", "shininess", "texture", "height_map", "normal_map", "filter", "wrap", "texture_encoding"];
 const ANIMATION_KEYS: &[&str] = &["axis", "orbit", "angle", "frames", "fps"];
 
 /// The largest image side, the pipeline's limit.
@@ -101,8 +104,10 @@ fn parse(text: &str, file: &Path, base_dir: &Path, memory_limit: u64) -> Result<
     if let Some(lights) = lights(&top)? {
         scene.lights = lights;
     }
-    let loaded = load_meshes(objects(&top)?, base_dir, memory_limit)?;
+    let mut textures = TextureLoader::new(file, base_dir, memory_limit);
+    let loaded = load_meshes(objects(&top)?, base_dir, memory_limit, &mut textures)?;
     scene.objects = loaded.objects;
+    check_shader_maps(file, scene.render.shader, &scene.objects)?;
     Ok(LoadedScene { scene, sources: loaded.sources, entries: loaded.entries })
 }
 
@@ -237,6 +242,7 @@ struct ObjectSpec {
     transform: Transform,
     normals: NormalsMode,
     material: MaterialKeys,
+    maps: MapSpecs,
 }
 
 /// The `[object.material]` keys a scene gives; each overrides the mesh file's value.
@@ -287,6 +293,7 @@ fn object(s: &Section) -> Result<ObjectSpec> {
         transform,
         normals: s.read("normals", NormalsMode::Auto, |f| f.choice(NormalsMode::NAMES))?,
         material: material(&s.section("material", MATERIAL_KEYS)?)?,
+        maps: map_specs(&s.section("material", MATERIAL_KEYS)?)?,
     })
 }
 
@@ -388,8 +395,14 @@ fn normalize(path: &Path) -> PathBuf {
 }
 
 /// Loads each mesh once and gives the objects that name it the same `Arc`s. An object whose
-/// mesh file has several materials becomes one object per material, with the same transform.
-fn load_meshes(specs: Vec<ObjectSpec>, base_dir: &Path, memory_limit: u64) -> Result<Loaded> {
+/// mesh file has several materials becomes one object per material, with the same transform
+/// and texture maps.
+fn load_meshes(
+    specs: Vec<ObjectSpec>,
+    base_dir: &Path,
+    memory_limit: u64,
+    textures: &mut TextureLoader,
+) -> Result<Loaded> {
     type Parts = Arc<Vec<(Arc<Mesh>, Option<MaterialSource>)>>;
     let mut loaded: HashMap<MeshKey, Parts> = HashMap::new();
     let mut result = Loaded::default();
@@ -405,7 +418,9 @@ fn load_meshes(specs: Vec<ObjectSpec>, base_dir: &Path, memory_limit: u64) -> Re
         for (mesh, source) in parts.iter() {
             let base = source.as_ref().map_or_else(Material::default, |s| s.material);
             let material = spec.material.over(base);
-            let object = Object { mesh: Arc::clone(mesh), transform: spec.transform, normals: spec.normals, material };
+            let maps = textures.load(spec.maps.clone(), mesh, &spec.mesh.spec)?;
+            let object =
+                Object { mesh: Arc::clone(mesh), transform: spec.transform, normals: spec.normals, material, maps };
             result.objects.push(object);
             result.sources.push(source.clone());
             result.entries.push(entry);

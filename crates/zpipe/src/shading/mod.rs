@@ -15,7 +15,9 @@
 
 mod blinn_phong;
 mod debug;
+mod maps;
 pub mod real;
+mod textured;
 mod wireframe;
 
 use glam::{Mat3, Mat4, Vec3};
@@ -23,6 +25,11 @@ use wide::f32x8;
 
 pub use blinn_phong::{BlinnPhong, DirectionalLight, Light, Material, PointLight};
 pub use debug::{DepthGrey, NormalColor, Unlit};
+pub use maps::{
+    Bump, Displacement, GAMES101_HEIGHT_SCALE, GAMES101_KH, GAMES101_KN, HeightMap, NormalMapped, TextureColor,
+    TextureMaps,
+};
+pub use textured::{Textured, TexturedPoint, TexturedSurface};
 pub use wireframe::{EDGE_WIDTH, WireVertex, Wireframe, wire_vertex_buffer};
 
 use self::real::{LANES, Real, V3};
