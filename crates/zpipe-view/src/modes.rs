@@ -147,7 +147,9 @@ mod tests {
         for (i, &(_, shader)) in ShaderKind::NAMES.iter().enumerate() {
             assert_eq!(action(SHADER_KEYS[i]), Some(Action::Shader(shader)));
         }
-        assert_eq!(action(SHADER_KEYS[ShaderKind::NAMES.len()]), None, "a number past the table does nothing");
+        if let Some(&past) = SHADER_KEYS.get(ShaderKind::NAMES.len()) {
+            assert_eq!(action(past), None, "a number past the table does nothing");
+        }
         assert_eq!(action(Key::X), None);
     }
 
