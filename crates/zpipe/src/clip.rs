@@ -161,10 +161,19 @@ fn clip_polygon<V: Varyings>(volume: &ClipVolume, poly: &Polygon<V>, plane: usiz
 
 /// The point where the edge from `inside` (distance `d_in ≥ 0`) to `outside` (`d_out < 0`)
 /// meets the plane.
+///
+/// The position is the weighted sum `inside · (1 − t) + outside · t`, both weights computed
+/// from the distances (`d_in − d_out` adds magnitudes, so neither weight cancels): its error
+/// is relative to `(1 − t) |inside| + t |outside|`. The shorter `inside + (outside − inside)
+/// · t` is off by a rounding of `|inside|` instead, which is everything when a huge inside
+/// vertex meets a tiny outside one: `t` rounds to 1, the tiny vertex is absorbed, and the
+/// new vertex lands at the origin — the middle of the viewport, for an edge that never comes
+/// near it (`tests/regression/clipping/`).
 fn intersect<V: Varyings>(inside: ClipVertex<V>, d_in: f32, outside: ClipVertex<V>, d_out: f32) -> ClipVertex<V> {
-    let t = d_in / (d_in - d_out);
+    let sum = d_in - d_out;
+    let t = d_in / sum;
     ClipVertex {
-        position: inside.position + (outside.position - inside.position) * t,
+        position: inside.position * (-d_out / sum) + outside.position * t,
         varyings: V::lerp(inside.varyings, outside.varyings, t),
     }
 }

@@ -99,7 +99,9 @@ fn resolve_lanes(tri: &TriangleSetup, rect: PixelRect, id: u32, depth_mode: Dept
                 & [0, 1, 2].map(|i| e[i].simd_gt(min[i])).iter().fold(i32x4::splat(-1), |m, &c| m & c);
             if covered.to_bitmask() != 0 {
                 let b = e.map(|e| e.round_float() * inv_area);
-                let z = depth[0] * b[0] + depth[1] * b[1] + depth[2] * b[2];
+                // Clamped to [0, 1] as `TriangleSetup::depth_at` does (never NaN: vertex depths
+                // and barycentrics are finite).
+                let z = (depth[0] * b[0] + depth[1] * b[1] + depth[2] * b[2]).max(f32x4::ZERO).min(f32x4::ONE);
                 write_visible(tile, offset, cast::<i32x4, f32x4>(covered), z, id, depth_mode);
             }
             e = [0, 1, 2].map(|i| e[i] + group_step[i]);

@@ -190,11 +190,13 @@ impl TriangleSetup {
         e.map(|v| v as f32 * self.inv_area)
     }
 
-    /// Window depth, interpolated linearly in screen space (it is affine there).
+    /// Window depth, interpolated linearly in screen space (it is affine there), clamped to
+    /// [0, 1]: the barycentrics are rounded, so three vertices at depth 1 (on the far plane)
+    /// can interpolate to `1 + 2^-23`.
     #[inline]
     #[must_use]
     pub fn depth_at(&self, b: [f32; 3]) -> f32 {
-        self.depth[0] * b[0] + self.depth[1] * b[1] + self.depth[2] * b[2]
+        (self.depth[0] * b[0] + self.depth[1] * b[1] + self.depth[2] * b[2]).clamp(0.0, 1.0)
     }
 }
 

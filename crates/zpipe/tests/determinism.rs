@@ -8,12 +8,15 @@ use std::sync::Arc;
 use common::{ClipTriangle, Rng, bit_difference, draw_tagged, render_tagged};
 use glam::{DVec3, Vec3, Vec4};
 use zpipe::{
-    CullMode, Encoding, Framebuffer, Frequency, Mesh, Object, Pipeline, RasterState, Rasterizer, Scene, SceneRenderer,
-    Transform, Visibility, shapes,
+    Camera, CullMode, Encoding, Framebuffer, Frequency, Mesh, Object, Pipeline, RasterState, Rasterizer, Scene,
+    SceneRenderer, Transform, Visibility, shapes,
 };
 
 const THREAD_COUNTS: [usize; 3] = [1, 2, 7];
 const SCENE_TILE_SIZES: [u32; 4] = [8, 32, 64, 256];
+
+/// Every tile size the framebuffer accepts, 8 to 1024 (more than the image: a single tile).
+const ALL_TILE_SIZES: [u32; 8] = [8, 16, 32, 64, 128, 256, 512, 1024];
 
 /// `count` random triangles of up to two units across, scattered over a 6-unit cube so that
 /// they overlap and interpenetrate: more than one chunk of triangle processing.
@@ -26,6 +29,39 @@ fn random_mesh(count: usize, seed: u64) -> Mesh {
     }
     let triangles = (0..count as u32).map(|t| [3 * t, 3 * t + 1, 3 * t + 2]).collect();
     Mesh::new(positions, triangles).expect("finite positions, indices in range")
+}
+
+/// `pile` random triangles as in [`random_mesh`] in a 2-unit cube, then `tiny` triangles of
+/// at most 0.004 units (a tenth of a pixel or less from the camera of [`clipped_and_tiny`])
+/// scattered through the same cube.
+fn pile_and_dust(pile: usize, tiny: usize, seed: u64) -> Mesh {
+    let mut rng = Rng::new(seed);
+    let mut positions = Vec::with_capacity(3 * (pile + tiny));
+    for (count, half_size) in [(pile, 0.5), (tiny, 0.002)] {
+        for _ in 0..count {
+            let centre = rng.point(-1.0, 1.0);
+            positions.extend((0..3).map(|_| centre + rng.point(-half_size, half_size)));
+        }
+    }
+    let triangles = (0..(pile + tiny) as u32).map(|t| [3 * t, 3 * t + 1, 3 * t + 2]).collect();
+    Mesh::new(positions, triangles).expect("finite positions, indices in range")
+}
+
+/// The camera inside a pile of triangles: many cross the near plane (clipped), some are
+/// behind the eye, and thousands are specks smaller than a pixel.
+fn clipped_and_tiny() -> Scene {
+    scene(Object::new(Arc::new(pile_and_dust(3000, 20_000, 5))), |s| {
+        s.camera =
+            Camera { eye: DVec3::new(0.2, 0.1, 0.4), target: DVec3::new(0.0, 0.0, -1.0), near: 0.05, ..s.camera };
+    })
+}
+
+/// How many triangles of `scene`'s first object have vertices on both sides of the near plane.
+fn crossing_the_near_plane(scene: &Scene) -> usize {
+    let mesh = &scene.objects[0].mesh;
+    let view = scene.camera.view();
+    let in_front = |i: u32| (view * mesh.positions()[i as usize].as_dvec3().extend(1.0)).z < -scene.camera.near;
+    mesh.triangles().iter().filter(|t| t.iter().any(|&i| in_front(i)) && !t.iter().all(|&i| in_front(i))).count()
 }
 
 /// A scene with default camera and lights, 160 × 120 pixels.
@@ -124,6 +160,26 @@ fn the_reference_rasterizer_renders_scenes_identically_to_the_tiled_one() {
         for (threads, tile_size) in [(1, 64), (2, 8), (7, 256)] {
             let tiled = render(&scene, threads, Rasterizer::Tiled, tile_size);
             assert_same_frame(&reference, &tiled, &format!("{name}, {threads} thread(s), tiles of {tile_size}"));
+        }
+    }
+}
+
+#[test]
+fn clipped_and_tiny_triangles_draw_the_same_for_every_thread_count_and_tile_size() {
+    let scene = clipped_and_tiny();
+    let crossing = crossing_the_near_plane(&scene);
+    assert!(crossing > 100, "only {crossing} triangles cross the near plane");
+    let baseline = render(&scene, 1, Rasterizer::Reference, 64);
+    let background = SceneRenderer::new(&scene).expect("a valid scene").background_rgb8();
+    assert_draws_something(&baseline, background, "clipped and tiny");
+    for threads in THREAD_COUNTS {
+        for tile_size in ALL_TILE_SIZES {
+            let frame = render(&scene, threads, Rasterizer::Tiled, tile_size);
+            assert_same_frame(
+                &baseline,
+                &frame,
+                &format!("clipped and tiny, {threads} thread(s), tiles of {tile_size}"),
+            );
         }
     }
 }
