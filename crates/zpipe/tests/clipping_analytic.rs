@@ -53,7 +53,7 @@ const DECISIVE_PX: f64 = 0.01;
 /// The share of tame triangles (every family but [`Family::Wild`]) that must have a
 /// tolerance below [`DECISIVE_PX`], so that the test decides something: a vertex far beyond
 /// the guard band next to one near the eye is ill-conditioned in `f32` for real, but most are
-/// not. (Measured: 88 % of them.)
+/// not. (Measured: 85 % of them.)
 const DECISIVE_SHARE: f64 = 0.8;
 
 /// A clear depth beyond the far plane, so that fragments at depth exactly 1 pass `LESS` and
@@ -74,7 +74,8 @@ const UNWRITTEN_DEPTH: f32 = 2.0;
 ///   [`F32_ROUNDOFF`] the new vertex is off by about `8 u ((1 + t) m_a + t m_b)` in each
 ///   coordinate; errors of earlier planes are carried along with weights `1 − t` and `t`.
 ///   Six planes and the perspective divide stay below [`ROUNDINGS`] `· u · m`, where
-///   [`Exact`] tracks `m` as it clips (`(1 + t) m_a + t m_b` for a new vertex). Divided by
+///   [`Exact`] tracks `m` as it clips (`(1 + t) m_a + t m_b` for a new vertex, plus what
+///   underflow to denormals can lose, for weights and products far below `f32`'s range). Divided by
 ///   `w` and scaled to pixels, a vertex is off by at most
 ///   `ROUNDINGS · u · m / w · (1 + |ndc|) · side / 2` px. The pipeline cuts at the guard
 ///   band, not at the oracle's box one pixel outside the viewport, but along an edge the
@@ -100,16 +101,23 @@ fn depth_image(triangle: &ClipTriangle, (width, height): (u32, u32), tile_size: 
     framebuffer
 }
 
-/// Everything the module documentation promises, for one triangle.
-fn check(triangle: &ClipTriangle, size: (u32, u32), tile_size: u32) -> Result<(), TestCaseError> {
+/// Everything the module documentation promises, for one triangle; with `compare` false
+/// (for [`Family::Wild`]) only that nothing panics, nothing is drawn outside the viewport and
+/// every covered pixel has a depth in [0, 1].
+fn check(triangle: &ClipTriangle, size: (u32, u32), tile_size: u32, compare: bool) -> Result<(), TestCaseError> {
     // `coverage_counts` itself fails on any fragment outside the viewport.
     let hits: Vec<Vec<u32>> =
         RASTERIZERS.iter().map(|&r| coverage_counts(&[*triangle], size, tile_size, r, CullMode::None)).collect();
+    if !triangle.iter().all(|v| v.is_finite()) {
+        prop_assert!(hits.iter().flatten().all(|&n| n == 0), "a triangle with a NaN or infinity was drawn");
+        return Ok(());
+    }
     let Some(exact) = Exact::new(triangle, size) else {
-        // A non-finite coordinate, or a vertex at the origin of clip space: no area to compare.
+        // A vertex at the origin of clip space: no point at all, no area to compare.
         return Ok(());
     };
-    let tolerance = tolerance_px(&exact);
+    // An infinite tolerance leaves every pixel undecided.
+    let tolerance = if compare { tolerance_px(&exact) } else { f64::INFINITY };
     for (rasterizer, hits) in RASTERIZERS.iter().zip(&hits) {
         let wrong = (0..size.1)
             .flat_map(|y| (0..size.0).map(move |x| (x, y)))
@@ -153,7 +161,7 @@ fn check_depth(
                 continue;
             }
             prop_assert!((0.0..=1.0).contains(&depth), "pixel ({x}, {y}): depth {depth} outside [0, 1]");
-            let Some(plane) = plane else { continue };
+            let Some(plane) = plane.filter(|_| tolerance_px.is_finite()) else { continue };
             let centre = DVec2::new(f64::from(x) + 0.5, f64::from(y) + 0.5);
             let expected = plane.at(centre);
             // Vertices moved by `tolerance_px` move the interpolated depth by at most the
@@ -233,7 +241,11 @@ enum Family {
     Behind,
     /// `w` tiny, of either sign, or exactly 0.
     NearlyZeroW,
-    /// Every coordinate of any sign and any magnitude from 10⁻³⁰ to 10³⁰.
+    /// Every coordinate of any sign and any magnitude from 10⁻³⁰ to 10³⁰, independently.
+    /// Checked for the invariants only: a vertex at `z = 10²³, w = 1` cut against one at
+    /// `w = 10²⁰` cancels away every digit `f32` has, and the pipeline's polygon can be off
+    /// by tens of pixels, beyond what the tolerance's error model (which ignores such
+    /// cancellation in the plane distances) can bound.
     Wild,
 }
 
@@ -287,15 +299,15 @@ fn triangle() -> impl Strategy<Value = (ClipTriangle, Family)> {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig::with_cases(2048))]
+    #![proptest_config(ProptestConfig::with_cases(8192))]
 
     #[test]
     fn extreme_triangles_cover_their_exactly_clipped_polygon(
-        (triangle, _) in triangle(),
+        (triangle, family) in triangle(),
         size in (1u32..=64, 1u32..=64),
         tile_size in sample::select(TILE_SIZES.to_vec()),
     ) {
-        check(&triangle, size, tile_size)?;
+        check(&triangle, size, tile_size, family != Family::Wild)?;
     }
 }
 
@@ -347,7 +359,7 @@ fn every_saved_clipping_case_matches_the_oracle() {
     for (name, case) in cases {
         for bits in &case.triangles {
             let triangle = bits.map(|v| Vec4::from_array(v.map(f32::from_bits)));
-            if let Err(failure) = check(&triangle, (case.width, case.height), case.tile_size) {
+            if let Err(failure) = check(&triangle, (case.width, case.height), case.tile_size, true) {
                 panic!("{name}: {failure}");
             }
         }

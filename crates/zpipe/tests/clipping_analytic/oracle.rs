@@ -9,6 +9,23 @@ use glam::{DVec2, DVec4, Vec4};
 /// pixel inside it, so clipping there changes no centre's coverage.
 const BOX_MARGIN_PX: f64 = 1.0;
 
+/// Underflow in `f32`, in units of its roundoff: results below `2^-126` are denormal and off
+/// by up to `2^-150` absolutely, which is `2^-126` roundoffs (`2^-24`) of 1. A weight `t`
+/// that underflows (`10⁻⁵⁰` between vertices of `10⁻²³` and `10²⁷`) moves the new vertex by
+/// that times both vertices; a product that does, by that alone.
+const F32_UNDERFLOW: f64 = f32::MIN_POSITIVE as f64;
+
+/// The unit roundoff of `f64`, `2^-53`.
+const F64_ROUNDOFF: f64 = f64::EPSILON / 2.0;
+
+/// Roundings per vertex the oracle's own clipping may accumulate (as the pipeline's, see
+/// `tolerance_px`).
+const ORACLE_ROUNDINGS: f64 = 64.0;
+
+/// How far, in pixels, the oracle's own vertices may be off before it gives up on a
+/// triangle: the 10⁻³ px that `tolerance_px` leaves for it.
+const ORACLE_ERROR_PX: f64 = 1e-3;
+
 /// What the exact clipped polygon says about one pixel centre.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Expected {
@@ -24,9 +41,9 @@ pub enum Expected {
 #[derive(Clone, Copy, Debug)]
 struct Tracked {
     position: DVec4,
-    /// Per coordinate: its absolute value for an input vertex; `(1 + t) m_in + t m_out` for
-    /// one made at `t` along the edge from an inside vertex to an outside one (see
-    /// `tolerance_px`).
+    /// Per coordinate: its absolute value for an input vertex; `(1 + t) m_in + t m_out` (plus
+    /// [`F32_UNDERFLOW`] terms) for one made at `t` along the edge from an inside vertex to
+    /// an outside one (see `tolerance_px`).
     magnitude: DVec4,
 }
 
@@ -70,7 +87,7 @@ impl Exact {
             triangle.iter().map(|v| Tracked { position: v.as_dvec4(), magnitude: v.abs().as_dvec4() }).collect();
         let (near_far, sides) = planes.split_at(2);
         for distance in near_far {
-            polygon = clip(&polygon, distance);
+            polygon = clip(&polygon, distance, &mut Vec::new());
         }
         // The pipeline's own vertices (before the guard band, which only cuts edges these
         // bound): what rounding does to them reaches a pixel's depth through interpolation.
@@ -86,24 +103,24 @@ impl Exact {
             let relative = (error.truncate() / ndc.truncate().abs().max(DVec2::ONE)).max_element();
             condition_far_px = condition_far_px.max(relative * side);
         }
-        for distance in sides {
-            polygon = clip(&polygon, distance);
-        }
-        let mut condition_px = 0.0f64;
-        let mut raster = Vec::with_capacity(polygon.len());
         let half_side = DVec2::new(f64::from(width), f64::from(height)) / 2.0;
-        for v in &polygon {
+        // The oracle rounds too (in `f64`), with the same condition; a vertex it gets wrong
+        // can cut away, or add, what is left after the next plane, so every vertex it makes
+        // counts, not only the last ones.
+        let mut created = Vec::new();
+        for distance in sides {
+            polygon = clip(&polygon, distance, &mut created);
+        }
+        let own_condition_px = created.iter().map(|v| raster_condition(v, half_side)).fold(0.0, f64::max);
+        let mut condition_px = polygon.iter().map(|v| raster_condition(v, half_side)).fold(0.0, f64::max);
+        if ORACLE_ROUNDINGS * F64_ROUNDOFF * own_condition_px > ORACLE_ERROR_PX {
+            condition_px = f64::INFINITY;
+        }
+        let mut raster = Vec::with_capacity(polygon.len());
+        for v in polygon.iter().filter(|v| v.position.w > 0.0) {
             let (p, m) = (v.position, v.magnitude);
-            if p.w <= 0.0 {
-                // Only a vertex next to the origin of clip space, where the direction is lost.
-                condition_px = f64::INFINITY;
-                continue;
-            }
             let ndc = p.truncate() / p.w;
-            // d(x / w) = dx / w − (x / w) dw / w.
-            let error = (m.truncate() + ndc.abs() * m.w) / p.w;
-            condition_px = condition_px.max((error.truncate() * half_side).max_element());
-            condition_depth = condition_depth.max(error.z / 2.0);
+            condition_depth = condition_depth.max((m.z + ndc.z.abs() * m.w) / p.w / 2.0);
             raster.push(DVec2::new((ndc.x + 1.0) * half_side.x, (1.0 - ndc.y) * half_side.y));
         }
         Some(Self { raster, condition_px, condition_depth, condition_far_px })
@@ -131,7 +148,8 @@ impl Exact {
         let p = DVec2::new(f64::from(x) + 0.5, f64::from(y) + 0.5);
         let n = self.raster.len();
         if n == 0 {
-            return Expected::Empty;
+            // Infinitely far from nothing: empty, unless the tolerance is infinite too.
+            return if tolerance.is_finite() { Expected::Empty } else { Expected::OnEdge };
         }
         let edges = (0..n).map(|i| (self.raster[i], self.raster[(i + 1) % n]));
         let doubled_area: f64 = edges.clone().map(|(a, b)| a.perp_dot(b)).sum();
@@ -154,9 +172,22 @@ impl Exact {
     }
 }
 
+/// How many pixels a vertex is off per rounding of its coordinates (relative to the
+/// magnitudes it was made from): `d(x / w) = dx / w − (x / w) dw / w`, scaled to pixels.
+/// Infinite for `w ≤ 0`, a vertex next to the origin of clip space, whose direction is lost.
+fn raster_condition(v: &Tracked, half_side: DVec2) -> f64 {
+    let (p, m) = (v.position, v.magnitude);
+    if p.w <= 0.0 {
+        return f64::INFINITY;
+    }
+    let ndc = p.truncate() / p.w;
+    ((m.truncate().truncate() + ndc.truncate().abs() * m.w) / p.w * half_side).max_element()
+}
+
 /// One Sutherland–Hodgman pass in `f64`: the part of `polygon` where `distance ≥ 0`. New
-/// vertices are convex combinations weighted by the distances.
-fn clip(polygon: &[Tracked], distance: &dyn Fn(DVec4) -> f64) -> Vec<Tracked> {
+/// vertices are convex combinations weighted by the distances; each is also appended to
+/// `created`.
+fn clip(polygon: &[Tracked], distance: &dyn Fn(DVec4) -> f64, created: &mut Vec<Tracked>) -> Vec<Tracked> {
     let mut out = Vec::with_capacity(polygon.len() + 1);
     for (i, &a) in polygon.iter().enumerate() {
         let b = polygon[(i + 1) % polygon.len()];
@@ -170,8 +201,12 @@ fn clip(polygon: &[Tracked], distance: &dyn Fn(DVec4) -> f64) -> Vec<Tracked> {
             // few roundings, since `d_in − d_out` adds magnitudes.
             let t = d_in / (d_in - d_out);
             let position = inside.position * (d_out.abs() / (d_in - d_out)) + outside.position * t;
-            let magnitude = (1.0 + t) * inside.magnitude + t * outside.magnitude;
-            out.push(Tracked { position, magnitude });
+            let magnitude = (1.0 + t) * inside.magnitude
+                + t * outside.magnitude
+                + (inside.magnitude + outside.magnitude + DVec4::ONE) * F32_UNDERFLOW;
+            let new = Tracked { position, magnitude };
+            out.push(new);
+            created.push(new);
         }
     }
     out
