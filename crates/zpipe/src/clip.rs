@@ -14,7 +14,7 @@
 //! Every intersection is computed from the inside vertex towards the outside one, so two
 //! triangles sharing an edge produce bit-identical new vertices on it and stay watertight.
 
-use glam::{Vec2, Vec4};
+use glam::{DVec4, Vec2, Vec4};
 
 use crate::fixed::GUARD_BAND_PX;
 use crate::shader::{ClipVertex, Varyings};
@@ -46,6 +46,13 @@ impl ClipVolume {
     fn distances(&self, p: Vec4) -> [f32; PLANES] {
         let (gx, gy) = (self.guard.x * p.w, self.guard.y * p.w);
         [p.z + p.w, p.w - p.z, p.x + gx, gx - p.x, p.y + gy, gy - p.y]
+    }
+
+    /// The signed distance to plane `plane` (as [`ClipVolume::distances`]) in `f64`.
+    #[inline]
+    fn distance_f64(&self, p: DVec4, plane: usize) -> f64 {
+        let (gx, gy) = (f64::from(self.guard.x) * p.w, f64::from(self.guard.y) * p.w);
+        [p.z + p.w, p.w - p.z, p.x + gx, gx - p.x, p.y + gy, gy - p.y][plane]
     }
 
     /// One bit per plane the point is outside of; a NaN distance counts as outside.
@@ -150,7 +157,7 @@ fn clip_polygon<V: Varyings>(volume: &ClipVolume, poly: &Polygon<V>, plane: usiz
             return dropped;
         }
         if a_in != b_in {
-            let new = if a_in { intersect(a, da, b, db) } else { intersect(b, db, a, da) };
+            let new = if a_in { intersect(volume, plane, a, b) } else { intersect(volume, plane, b, a) };
             if !new.position.is_finite() || !out.push(new) {
                 return dropped;
             }
@@ -159,23 +166,29 @@ fn clip_polygon<V: Varyings>(volume: &ClipVolume, poly: &Polygon<V>, plane: usiz
     out
 }
 
-/// The point where the edge from `inside` (distance `d_in ≥ 0`) to `outside` (`d_out < 0`)
-/// meets the plane.
+/// The point where the edge from `inside` to `outside` meets `plane`.
 ///
-/// The position is the weighted sum `inside · (1 − t) + outside · t`, both weights computed
-/// from the distances (`d_in − d_out` adds magnitudes, so neither weight cancels): its error
-/// is relative to `(1 − t) |inside| + t |outside|`. The shorter `inside + (outside − inside)
-/// · t` is off by a rounding of `|inside|` instead, which is everything when a huge inside
-/// vertex meets a tiny outside one: `t` rounds to 1, the tiny vertex is absorbed, and the
-/// new vertex lands at the origin — the middle of the viewport, for an edge that never comes
-/// near it (`tests/regression/clipping/`).
-fn intersect<V: Varyings>(inside: ClipVertex<V>, d_in: f32, outside: ClipVertex<V>, d_out: f32) -> ClipVertex<V> {
+/// Computed in `f64` from the `f32` vertices and rounded once: the weighted sum
+/// `inside · (1 − t) + outside · t`, both weights from the plane distances (`d_in − d_out`
+/// adds magnitudes, so neither cancels). In `f32`, `inside + (outside − inside) · t` rounds
+/// relative to the inside vertex alone: a huge inside vertex next to a tiny outside one made
+/// `t` round to 1 and the new vertex land at the origin, the middle of the viewport; and a
+/// distance that cancels (`z = 10²³` against `z = −10²⁶`) or a weight below `f32`'s range
+/// moved it by tens of pixels (`tests/clipping_analytic.rs`, `tests/regression/`).
+fn intersect<V: Varyings>(
+    volume: &ClipVolume,
+    plane: usize,
+    inside: ClipVertex<V>,
+    outside: ClipVertex<V>,
+) -> ClipVertex<V> {
+    let (a, b) = (inside.position.as_dvec4(), outside.position.as_dvec4());
+    // The f32 outcodes decided which side each vertex is on; f64 may round a distance
+    // next to 0 to the other side, hence the clamps.
+    let (d_in, d_out) = (volume.distance_f64(a, plane).max(0.0), volume.distance_f64(b, plane).min(0.0));
     let sum = d_in - d_out;
-    let t = d_in / sum;
-    ClipVertex {
-        position: inside.position * (-d_out / sum) + outside.position * t,
-        varyings: V::lerp(inside.varyings, outside.varyings, t),
-    }
+    let t = if sum > 0.0 { d_in / sum } else { 0.0 };
+    let position = if sum > 0.0 { a * (-d_out / sum) + b * t } else { a };
+    ClipVertex { position: position.as_vec4(), varyings: V::lerp(inside.varyings, outside.varyings, t as f32) }
 }
 
 #[cfg(test)]

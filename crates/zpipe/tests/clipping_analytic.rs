@@ -66,13 +66,15 @@ const UNWRITTEN_DEPTH: f32 = 2.0;
 ///   moves by at most `δ`, the moved polygon lies inside the original grown by `δ` and
 ///   contains every point more than `δ` inside it; the fan pieces snapping flips are dropped,
 ///   and lie within `δ` of the boundary too.
-/// * Floating-point error. The pipeline computes a new vertex at the plane as
-///   `a + (b − a) · t` in `f32`, from the inside vertex `a` towards the outside one `b`,
-///   with `t = d_a / (d_a − d_b)` from the two plane distances (no cancellation there: their
-///   signs differ, so `t` and `1 − t` are right to a few roundings). Each step rounds
-///   relative to its operands, so with `m` the largest coordinate of a vertex and `u` =
-///   [`F32_ROUNDOFF`] the new vertex is off by about `8 u ((1 + t) m_a + t m_b)` in each
-///   coordinate; errors of earlier planes are carried along with weights `1 − t` and `t`.
+/// * Floating-point error. The pipeline computes a new vertex at the plane in `f64` and
+///   rounds it to `f32` once, so the bound below, made for the `f32` formula
+///   `a + (b − a) · t` it used before (which it found three bugs in), is generous. From the
+///   inside vertex `a` towards the outside one `b`, with `t = d_a / (d_a − d_b)` from the two
+///   plane distances (no cancellation there: their signs differ, so `t` and `1 − t` are
+///   right to a few roundings), each step rounds relative to its operands, so with `m` the
+///   largest coordinate of a vertex and `u` = [`F32_ROUNDOFF`] the new vertex is off by
+///   about `8 u ((1 + t) m_a + t m_b)` in each coordinate; errors of earlier planes are
+///   carried along with weights `1 − t` and `t`.
 ///   Six planes and the perspective divide stay below [`ROUNDINGS`] `· u · m`, where
 ///   [`Exact`] tracks `m` as it clips (`(1 + t) m_a + t m_b` for a new vertex, plus what
 ///   underflow to denormals can lose, for weights and products far below `f32`'s range). Divided by
@@ -83,9 +85,8 @@ const UNWRITTEN_DEPTH: f32 = 2.0;
 ///   the box (at `s · t` of the way, for a guard-band vertex at `t`) that is
 ///   `(1 − s) m_a + s ((1 + t) m_a + t m_b) = (1 + st) m_a + st m_b`: the oracle's bound at
 ///   its own vertex there.
-/// * 10⁻³ px for the rest: the viewport transform and the raster-space distances in `f64`.
-///
-/// Returns `None` when the triangle has no well-defined exact answer to compare with.
+/// * 10⁻³ px for the rest: the viewport transform and the raster-space distances in `f64`
+///   (and the oracle's own rounding, which it checks: see [`Exact::new`]).
 fn tolerance_px(exact: &Exact) -> f64 {
     SNAP_PX + 1e-3 + ROUNDINGS * F32_ROUNDOFF * exact.condition_px()
 }
@@ -101,10 +102,8 @@ fn depth_image(triangle: &ClipTriangle, (width, height): (u32, u32), tile_size: 
     framebuffer
 }
 
-/// Everything the module documentation promises, for one triangle; with `compare` false
-/// (for [`Family::Wild`]) only that nothing panics, nothing is drawn outside the viewport and
-/// every covered pixel has a depth in [0, 1].
-fn check(triangle: &ClipTriangle, size: (u32, u32), tile_size: u32, compare: bool) -> Result<(), TestCaseError> {
+/// Everything the module documentation promises, for one triangle.
+fn check(triangle: &ClipTriangle, size: (u32, u32), tile_size: u32) -> Result<(), TestCaseError> {
     // `coverage_counts` itself fails on any fragment outside the viewport.
     let hits: Vec<Vec<u32>> =
         RASTERIZERS.iter().map(|&r| coverage_counts(&[*triangle], size, tile_size, r, CullMode::None)).collect();
@@ -116,8 +115,7 @@ fn check(triangle: &ClipTriangle, size: (u32, u32), tile_size: u32, compare: boo
         // A vertex at the origin of clip space: no point at all, no area to compare.
         return Ok(());
     };
-    // An infinite tolerance leaves every pixel undecided.
-    let tolerance = if compare { tolerance_px(&exact) } else { f64::INFINITY };
+    let tolerance = tolerance_px(&exact);
     for (rasterizer, hits) in RASTERIZERS.iter().zip(&hits) {
         let wrong = (0..size.1)
             .flat_map(|y| (0..size.0).map(move |x| (x, y)))
@@ -242,10 +240,6 @@ enum Family {
     /// `w` tiny, of either sign, or exactly 0.
     NearlyZeroW,
     /// Every coordinate of any sign and any magnitude from 10⁻³⁰ to 10³⁰, independently.
-    /// Checked for the invariants only: a vertex at `z = 10²³, w = 1` cut against one at
-    /// `w = 10²⁰` cancels away every digit `f32` has, and the pipeline's polygon can be off
-    /// by tens of pixels, beyond what the tolerance's error model (which ignores such
-    /// cancellation in the plane distances) can bound.
     Wild,
 }
 
@@ -303,11 +297,11 @@ proptest! {
 
     #[test]
     fn extreme_triangles_cover_their_exactly_clipped_polygon(
-        (triangle, family) in triangle(),
+        (triangle, _) in triangle(),
         size in (1u32..=64, 1u32..=64),
         tile_size in sample::select(TILE_SIZES.to_vec()),
     ) {
-        check(&triangle, size, tile_size, family != Family::Wild)?;
+        check(&triangle, size, tile_size)?;
     }
 }
 
@@ -359,7 +353,7 @@ fn every_saved_clipping_case_matches_the_oracle() {
     for (name, case) in cases {
         for bits in &case.triangles {
             let triangle = bits.map(|v| Vec4::from_array(v.map(f32::from_bits)));
-            if let Err(failure) = check(&triangle, (case.width, case.height), case.tile_size, true) {
+            if let Err(failure) = check(&triangle, (case.width, case.height), case.tile_size) {
                 panic!("{name}: {failure}");
             }
         }
