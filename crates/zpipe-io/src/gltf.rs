@@ -60,10 +60,18 @@ const FAR_MARGIN: f64 = 2.0;
 /// triangles at all.
 pub fn load(path: &Path) -> Result<GltfScene, Error> {
     let bytes = std::fs::read(path).map_err(|e| Error::io(path, e))?;
+    parse(&bytes, path)
+}
+
+/// Reads `bytes` as the glTF file at `path` (external buffers are relative to its folder).
+///
+/// # Errors
+/// As [`load`], except for reading the file itself.
+pub fn parse(bytes: &[u8], path: &Path) -> Result<GltfScene, Error> {
     let fail = |message: String| Error::Mesh { file: path.into(), message };
-    check_glb_length(&bytes).map_err(fail)?;
+    check_glb_length(bytes).map_err(fail)?;
     let invalid = |e: ::gltf::Error| fail(format!("not a valid glTF file: {e}"));
-    let unchecked = ::gltf::Gltf::from_slice_without_validation(&bytes).map_err(invalid)?;
+    let unchecked = ::gltf::Gltf::from_slice_without_validation(bytes).map_err(invalid)?;
     let json = unchecked.document.into_json();
     check_positions_exist(&json).map_err(fail)?;
     let gltf = ::gltf::Gltf { document: ::gltf::Document::from_json(json).map_err(invalid)?, blob: unchecked.blob };

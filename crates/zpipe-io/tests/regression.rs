@@ -1,5 +1,5 @@
-//! Fuzz regressions for the loaders: every file in `tests/regression/obj/` and
-//! `tests/regression/scene/` (found by the `obj` and `scene` fuzz targets in `fuzz/`, or
+//! Fuzz regressions for the loaders: every file in `tests/regression/obj/`,
+//! `tests/regression/gltf/` and `tests/regression/scene/` (found by the `obj`, `gltf` and `scene` fuzz targets in `fuzz/`, or
 //! written by hand) goes through the same checks as in the fuzzer (`tests/load_case/mod.rs`):
 //! errors are fine, panics are not, and small scenes are rendered once.
 
@@ -39,6 +39,11 @@ fn check_all(target: &str, check: impl Fn(&[u8])) {
 #[test]
 fn no_saved_obj_input_panics() {
     check_all("obj", load_case::check_obj);
+}
+
+#[test]
+fn no_saved_gltf_input_panics() {
+    check_all("gltf", load_case::check_gltf);
 }
 
 #[test]

@@ -1,4 +1,4 @@
-//! What the `obj` and `scene` fuzz targets do with one input, shared by `tests/regression.rs`
+//! What the `obj`, `scene` and `gltf` fuzz targets do with one input, shared by `tests/regression.rs`
 //! and the fuzz targets (`fuzz/fuzz_targets/{obj,scene}.rs` include this file), so a saved
 //! input runs through exactly the code that found it.
 //!
@@ -21,6 +21,24 @@ pub fn check_obj(bytes: &[u8]) {
         Ok(mesh) => {
             let n = mesh.positions().len();
             assert!(mesh.triangles().iter().flatten().all(|&i| (i as usize) < n), "a triangle index is out of range");
+        }
+        Err(e) => drop(e.to_string()),
+    }
+}
+
+/// Parses `bytes` as a glTF or GLB file in [`missing_dir`] (external buffers cannot load;
+/// embedded and data-URI ones can); every part's triangles must index its positions, and an
+/// error must format.
+///
+/// # Panics
+/// If the loader panics or a mesh is inconsistent.
+pub fn check_gltf(bytes: &[u8]) {
+    match zpipe_io::gltf::parse(bytes, &missing_dir().join("fuzz.glb")) {
+        Ok(scene) => {
+            for part in &scene.parts {
+                let n = part.mesh.positions().len();
+                assert!(part.mesh.triangles().iter().flatten().all(|&i| (i as usize) < n), "an index is out of range");
+            }
         }
         Err(e) => drop(e.to_string()),
     }
