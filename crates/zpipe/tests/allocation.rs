@@ -9,15 +9,22 @@ use zpipe::{Frequency, NormalsMode, Object, Scene, SceneRenderer, Visibility, sh
 static ALLOC: dhat::Alloc = dhat::Alloc;
 
 /// Heap blocks allocated while rendering `frames` frames after two warm-up frames.
+///
+/// On one worker thread: with several, rayon's work-stealing deques grow (allocate) when a
+/// worker falls behind, which depends on the machine's load, not on zpipe; zpipe's own
+/// buffers do not depend on the thread count.
 fn allocations_in_steady_state(scene: &Scene, frames: usize) -> u64 {
-    let mut renderer = SceneRenderer::new(scene).expect("a valid scene");
-    renderer.render();
-    renderer.render();
-    let before = dhat::HeapStats::get().total_blocks;
-    for _ in 0..frames {
+    let pool = rayon::ThreadPoolBuilder::new().num_threads(1).build().expect("a thread pool");
+    pool.install(|| {
+        let mut renderer = SceneRenderer::new(scene).expect("a valid scene");
         renderer.render();
-    }
-    dhat::HeapStats::get().total_blocks - before
+        renderer.render();
+        let before = dhat::HeapStats::get().total_blocks;
+        for _ in 0..frames {
+            renderer.render();
+        }
+        dhat::HeapStats::get().total_blocks - before
+    })
 }
 
 #[test]
@@ -27,11 +34,20 @@ fn steady_state_frames_do_not_allocate() {
     sphere.normals = NormalsMode::Face;
     let mut scene = Scene::new(vec![sphere, Object::new(Arc::new(shapes::cube()))]);
     (scene.image.width, scene.image.height) = (320, 200);
+    for samples in [1, 4] {
+        scene.image.samples = samples;
+        for_every_mode(&mut scene);
+    }
+}
+
+/// Checks every frequency and visibility of `scene`.
+fn for_every_mode(scene: &mut Scene) {
     for frequency in [Frequency::Phong, Frequency::Gouraud, Frequency::Flat] {
         for visibility in [Visibility::ZBuffer, Visibility::Painter] {
             (scene.render.frequency, scene.render.visibility) = (frequency, visibility);
-            let blocks = allocations_in_steady_state(&scene, 3);
-            assert_eq!(blocks, 0, "{frequency:?} {visibility:?}: {blocks} allocations in 3 frames");
+            let blocks = allocations_in_steady_state(scene, 3);
+            let samples = scene.image.samples;
+            assert_eq!(blocks, 0, "{frequency:?} {visibility:?}, {samples} samples: {blocks} allocations in 3 frames");
         }
     }
 }
