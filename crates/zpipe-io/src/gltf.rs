@@ -102,14 +102,25 @@ pub fn parse(bytes: &[u8], path: &Path) -> Result<GltfScene, Error> {
 /// The first bytes of a GLB file, and where its header says how long the file is.
 const GLB_MAGIC: &[u8; 4] = b"glTF";
 const GLB_LENGTH_FIELD: std::ops::Range<usize> = 8..12;
+/// Bytes of the GLB header (magic, version, length).
+const GLB_HEADER_BYTES: usize = 12;
 
 /// Refuses a GLB file shorter than its header says, with both lengths (the `gltf` crate only
 /// says it "could not completely read the object").
 fn check_glb_length(bytes: &[u8]) -> Result<(), String> {
     let (Some(magic), Some(field)) = (bytes.get(..4), bytes.get(GLB_LENGTH_FIELD)) else { return Ok(()) };
     let declared = u32::from_le_bytes(field.try_into().expect("4 bytes")) as usize;
-    if magic == GLB_MAGIC && declared > bytes.len() {
+    if magic != GLB_MAGIC {
+        return Ok(());
+    }
+    if declared > bytes.len() {
         return Err(format!("truncated GLB: its header says {declared} bytes, the file has {}", bytes.len()));
+    }
+    // The `gltf` crate subtracts the header's size from this length unchecked.
+    if declared < GLB_HEADER_BYTES {
+        return Err(format!(
+            "invalid GLB: its header says {declared} bytes, less than the {GLB_HEADER_BYTES}-byte header"
+        ));
     }
     Ok(())
 }
