@@ -181,13 +181,21 @@ fn check_accessors(document: &::gltf::Document, buffers: &[Vec<u8>]) -> Result<(
         if accessor.sparse().is_some() {
             return Err(format!("accessor {i} is sparse; sparse accessors are not supported"));
         }
+        // The `gltf` crate's reader subtracts 1 from the count and assumes the stride holds
+        // an element, unchecked; the format requires both anyway.
+        if accessor.count() == 0 {
+            return Err(format!("accessor {i} has no elements (count 0)"));
+        }
         let Some(view) = accessor.view() else { continue };
         let element = accessor.size();
         let stride = view.stride().unwrap_or(element);
-        let needed = match accessor.count() {
-            0 => Some(0),
-            n => (n - 1).checked_mul(stride).and_then(|b| b.checked_add(element)),
-        };
+        if stride < element {
+            return Err(format!(
+                "buffer view {} has a stride of {stride} bytes, less than accessor {i}'s {element}-byte elements",
+                view.index()
+            ));
+        }
+        let needed = (accessor.count() - 1).checked_mul(stride).and_then(|b| b.checked_add(element));
         if needed.and_then(|n| n.checked_add(accessor.offset())).is_none_or(|end| end > view.length()) {
             return Err(format!("accessor {i} reaches past the end of its buffer view {}", view.index()));
         }
