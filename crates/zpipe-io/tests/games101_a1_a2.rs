@@ -6,7 +6,7 @@ mod common;
 
 use std::path::PathBuf;
 
-use common::{Image, assert_every_scene_is_tested, data_dir, keep, read, render};
+use common::{Image, assert_every_scene_is_tested, data_dir, golden};
 use glam::DVec3;
 
 /// The examples' folder, from this crate's `tests`.
@@ -24,17 +24,7 @@ fn every_a1_and_a2_scene_has_a_test() {
 
 /// Renders `examples/games101/NAME.toml` and compares it with `NAME.png` there.
 fn check(name: &str) -> Image {
-    let (actual, _) = render(&example(&format!("{name}.toml")));
-    let expected_path = example(&format!("{name}.png"));
-    if std::env::var_os("ZPIPE_BLESS").is_some() {
-        zpipe_io::image::write_png(&expected_path, actual.width, actual.height, &actual.rgb).unwrap();
-    }
-    let expected = read(&expected_path);
-    if actual != expected {
-        let kept = keep("games101", &name.replace('/', "_"), &actual);
-        panic!("{name} differs from {}; actual image: {}", expected_path.display(), kept.display());
-    }
-    actual
+    golden(&data_dir(EXAMPLES), name, "games101_a1_a2")
 }
 
 /// The pixels that are not black.

@@ -9,7 +9,7 @@ mod common;
 
 use std::path::PathBuf;
 
-use common::{data_dir, keep, read, render};
+use common::{data_dir, golden, render};
 
 /// The examples folder, relative to this crate's `tests`.
 const EXAMPLES: &str = "../../../examples/games101/a3";
@@ -19,19 +19,7 @@ fn examples() -> PathBuf {
 }
 
 fn check(name: &str) {
-    let dir = examples();
-    let (actual, _) = render(&dir.join(format!("{name}.toml")));
-    let expected_path = dir.join(format!("{name}.png"));
-    if std::env::var_os("ZPIPE_BLESS").is_some() {
-        zpipe_io::image::write_png(&expected_path, actual.width, actual.height, &actual.rgb).unwrap();
-        return;
-    }
-    let expected = read(&expected_path);
-    if actual != expected {
-        let differing = actual.rgb.chunks_exact(3).zip(expected.rgb.chunks_exact(3)).filter(|(a, b)| a != b).count();
-        let kept = keep("games101_a3", name, &actual);
-        panic!("{name}: {differing} pixels differ from {}; actual image: {}", expected_path.display(), kept.display());
-    }
+    golden(&examples(), name, "games101_a3");
 }
 
 macro_rules! examples {

@@ -6,25 +6,10 @@
 
 mod common;
 
-use common::{data_dir, keep, read, render};
+use common::{data_dir, golden};
 
 fn check(name: &str) {
-    let dir = data_dir("golden");
-    let (actual, _) = render(&dir.join(format!("{name}.toml")));
-    let expected_path = dir.join(format!("{name}.png"));
-    if std::env::var_os("ZPIPE_BLESS").is_some() {
-        zpipe_io::image::write_png(&expected_path, actual.width, actual.height, &actual.rgb).unwrap();
-        return;
-    }
-    if !expected_path.exists() {
-        panic!("{} is missing; bless it: ZPIPE_BLESS=1 cargo test --release --test golden", expected_path.display());
-    }
-    let expected = read(&expected_path);
-    if actual != expected {
-        let differing = actual.rgb.chunks_exact(3).zip(expected.rgb.chunks_exact(3)).filter(|(a, b)| a != b).count();
-        let kept = keep("golden", name, &actual);
-        panic!("{name}: {differing} pixels differ from {}; actual image: {}", expected_path.display(), kept.display());
-    }
+    golden(&data_dir("golden"), name, "golden");
 }
 
 macro_rules! goldens {

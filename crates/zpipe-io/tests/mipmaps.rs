@@ -8,7 +8,7 @@
 
 mod common;
 
-use common::{Image, data_dir, keep, read, render};
+use common::{Image, data_dir};
 
 /// The examples folder, relative to this crate's `tests`.
 const EXAMPLES: &str = "../../../examples/textures";
@@ -22,16 +22,7 @@ fn rendered(filter: &str) -> Image {
 
 /// `examples/textures/NAME.toml` rendered, checked against (or blessed into) `NAME.png`.
 fn golden(name: &str) -> Image {
-    let dir = data_dir(EXAMPLES);
-    let (actual, _) = render(&dir.join(format!("{name}.toml")));
-    let expected_path = dir.join(format!("{name}.png"));
-    if std::env::var_os("ZPIPE_BLESS").is_some() {
-        zpipe_io::image::write_png(&expected_path, actual.width, actual.height, &actual.rgb).unwrap();
-    } else if actual != read(&expected_path) {
-        let kept = keep("mipmaps", name, &actual);
-        panic!("{name} differs from {}; actual image: {}", expected_path.display(), kept.display());
-    }
-    actual
+    common::golden(&data_dir(EXAMPLES), name, "mipmaps")
 }
 
 /// Per row farthest first, the green channel of the rows that are all ground (the sky is

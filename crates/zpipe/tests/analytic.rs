@@ -57,14 +57,17 @@ fn unlit_scene(objects: Vec<Object>, size: u32, visibility: Visibility) -> Scene
     scene
 }
 
-#[test]
-fn a_lambertian_plane_under_a_point_light_falls_off_as_cosine_over_distance_squared() {
-    let (kd, intensity, height) = (0.8, 2.0, 1.5);
-    let size = (65, 65);
-    // Straight down on the plane y = 0 from y = 2; with a 90° field of view the plane's 8 × 8
-    // grid lands on exact sub-pixel positions, and the odd image size puts the centre of the
-    // middle pixel exactly on the origin.
-    let camera = Camera {
+/// The built-in plane (y = 0, 2 × 2) with a diffuse-only material `kd`, seen straight down
+/// from y = 2: with a 90° field of view its 8 × 8 grid lands on exact sub-pixel positions,
+/// and an odd image size puts the centre of the middle pixel exactly on the origin.
+fn plane_from_above(kd: f32, (width, height): (u32, u32)) -> Scene {
+    let plane = Object {
+        material: Material { ka: Vec3::ZERO, kd: Vec3::splat(kd), ks: Vec3::ZERO, shininess: 1.0 },
+        ..Object::new(Arc::new(shapes::plane()))
+    };
+    let mut scene = Scene::new(vec![plane]);
+    (scene.image.width, scene.image.height) = (width, height);
+    scene.camera = Camera {
         eye: DVec3::new(0.0, 2.0, 0.0),
         target: DVec3::ZERO,
         up: DVec3::NEG_Z,
@@ -72,13 +75,15 @@ fn a_lambertian_plane_under_a_point_light_falls_off_as_cosine_over_distance_squa
         near: 0.1,
         far: 10.0,
     };
-    let plane = Object {
-        material: Material { ka: Vec3::ZERO, kd: Vec3::splat(kd), ks: Vec3::ZERO, shininess: 1.0 },
-        ..Object::new(Arc::new(shapes::plane()))
-    };
-    let mut scene = Scene::new(vec![plane]);
-    (scene.image.width, scene.image.height) = size;
-    scene.camera = camera;
+    scene
+}
+
+#[test]
+fn a_lambertian_plane_under_a_point_light_falls_off_as_cosine_over_distance_squared() {
+    let (kd, intensity, height) = (0.8, 2.0, 1.5);
+    let size = (65, 65);
+    let mut scene = plane_from_above(kd, size);
+    let camera = scene.camera;
     scene.lights = vec![PointLight { position: Vec3::new(0.0, height, 0.0), intensity: Vec3::splat(intensity) }.into()];
     scene.render.shader = ShaderKind::BlinnPhong;
     scene.render.frequency = Frequency::Phong;
@@ -119,21 +124,7 @@ fn a_lambertian_plane_under_a_directional_light_is_kd_i_cos_theta_everywhere() {
     let (kd, intensity) = (0.8, Vec3::new(0.25, 0.5, 1.0));
     // 60° off the plane's normal (+y), towards −x: cos θ = 1/2.
     let direction = Vec3::new(3f32.sqrt() / 2.0, -0.5, 0.0);
-    let camera = Camera {
-        eye: DVec3::new(0.0, 2.0, 0.0),
-        target: DVec3::ZERO,
-        up: DVec3::NEG_Z,
-        fov_y_degrees: 90.0,
-        near: 0.1,
-        far: 10.0,
-    };
-    let plane = Object {
-        material: Material { ka: Vec3::ZERO, kd: Vec3::splat(kd), ks: Vec3::ZERO, shininess: 1.0 },
-        ..Object::new(Arc::new(shapes::plane()))
-    };
-    let mut scene = Scene::new(vec![plane]);
-    (scene.image.width, scene.image.height) = (33, 33);
-    scene.camera = camera;
+    let mut scene = plane_from_above(kd, (33, 33));
     scene.lights = vec![DirectionalLight { direction, intensity }.into()];
     scene.render.lighting = Lighting::World;
     let mut renderer = SceneRenderer::new(&scene).expect("a valid scene");

@@ -326,31 +326,12 @@ fn the_oracle_decides_most_tame_triangles() {
     );
 }
 
-/// The folder of saved cases: the shrunk failures of the property above.
-fn saved_cases() -> Vec<(String, RasterCase)> {
-    let folder = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("tests/regression/clipping");
-    let mut paths: Vec<PathBuf> = std::fs::read_dir(&folder)
-        .expect("tests/regression/clipping exists")
-        .map(|e| e.expect("an entry").path())
-        .collect();
-    paths.sort();
-    paths
-        .into_iter()
-        .map(|path| {
-            let name = path.file_name().expect("a file name").to_string_lossy().into_owned();
-            let text = std::fs::read_to_string(&path).expect("a readable case");
-            (name.clone(), RasterCase::parse(&text).unwrap_or_else(|e| panic!("{name}: {e}")))
-        })
-        .collect()
-}
-
 /// Every case in `tests/regression/clipping/` (the text form of `tests/raster_case/mod.rs`),
 /// each triangle on its own, passes [`check`].
 #[test]
 fn every_saved_clipping_case_matches_the_oracle() {
-    let cases = saved_cases();
-    assert!(!cases.is_empty(), "no saved cases");
-    for (name, case) in cases {
+    let folder = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("tests/regression/clipping");
+    for (name, case) in RasterCase::saved(&folder) {
         for bits in &case.triangles {
             let triangle = bits.map(|v| Vec4::from_array(v.map(f32::from_bits)));
             if let Err(failure) = check(&triangle, (case.width, case.height), case.tile_size) {

@@ -11,34 +11,14 @@ use std::path::PathBuf;
 
 use raster_case::RasterCase;
 
-/// The folder of saved cases.
-fn folder() -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("tests/regression/raster")
-}
-
-/// Every case in the folder, by file name, sorted.
+/// Every case in `tests/regression/raster/`.
 fn cases() -> Vec<(String, RasterCase)> {
-    let mut paths: Vec<PathBuf> = std::fs::read_dir(folder())
-        .expect("tests/regression/raster exists")
-        .map(|entry| entry.expect("a readable folder entry").path())
-        .filter(|path| path.is_file())
-        .collect();
-    paths.sort();
-    paths
-        .into_iter()
-        .map(|path| {
-            let name = path.file_name().expect("a file name").to_string_lossy().into_owned();
-            let text = std::fs::read_to_string(&path).expect("a readable case");
-            let case = RasterCase::parse(&text).unwrap_or_else(|e| panic!("{name}: {e}"));
-            (name, case)
-        })
-        .collect()
+    RasterCase::saved(&PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("tests/regression/raster"))
 }
 
 #[test]
 fn every_saved_raster_case_draws_the_same_with_both_rasterizers() {
     let cases = cases();
-    assert!(!cases.is_empty(), "no cases in {}", folder().display());
     let failed: Vec<String> = cases
         .iter()
         .filter_map(|(name, case)| catch_unwind(AssertUnwindSafe(|| case.check())).err().map(|_| name.clone()))

@@ -1,5 +1,8 @@
 //! Helpers shared by the image tests: render a scene file, compare images, keep failures.
 
+// Every test crate compiles this module but uses only some of its helpers.
+#![allow(dead_code)]
+
 use std::path::{Path, PathBuf};
 
 use zpipe::SceneRenderer;
@@ -42,6 +45,28 @@ pub fn keep(folder: &str, name: &str, image: &Image) -> PathBuf {
     let path = dir.join(format!("{name}.png"));
     zpipe_io::image::write_png(&path, image.width, image.height, &image.rgb).expect("write the actual image");
     path
+}
+
+/// `dir/NAME.toml` rendered and compared with `dir/NAME.png` byte for byte — or, with
+/// `ZPIPE_BLESS` set, written into it. A mismatch keeps the actual image under
+/// `target/tmp/<kept>/` and fails saying how many pixels differ; returns the image.
+pub fn golden(dir: &Path, name: &str, kept: &str) -> Image {
+    let (actual, _) = render(&dir.join(format!("{name}.toml")));
+    let expected_path = dir.join(format!("{name}.png"));
+    if std::env::var_os("ZPIPE_BLESS").is_some() {
+        zpipe_io::image::write_png(&expected_path, actual.width, actual.height, &actual.rgb).unwrap();
+        return actual;
+    }
+    if !expected_path.exists() {
+        panic!("{} is missing; bless it: ZPIPE_BLESS=1 cargo test --release --test {kept}", expected_path.display());
+    }
+    let expected = read(&expected_path);
+    if actual != expected {
+        let differing = actual.rgb.chunks_exact(3).zip(expected.rgb.chunks_exact(3)).filter(|(a, b)| a != b).count();
+        let kept = keep(kept, &name.replace('/', "_"), &actual);
+        panic!("{name}: {differing} pixels differ from {}; actual image: {}", expected_path.display(), kept.display());
+    }
+    actual
 }
 
 /// Fails if a `.toml` file in `tests/<folder>` is not among `tested`, so that a new scene

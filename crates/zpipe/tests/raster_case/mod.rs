@@ -105,6 +105,30 @@ impl RasterCase {
         Ok(case)
     }
 
+    /// Every case saved in `folder` (one file each, in the text form), by file name, sorted.
+    ///
+    /// # Panics
+    /// If the folder or a file cannot be read or parsed, or the folder holds no case.
+    #[must_use]
+    pub fn saved(folder: &std::path::Path) -> Vec<(String, Self)> {
+        let mut paths: Vec<std::path::PathBuf> = std::fs::read_dir(folder)
+            .unwrap_or_else(|e| panic!("{}: {e}", folder.display()))
+            .map(|entry| entry.expect("a readable folder entry").path())
+            .filter(|path| path.is_file())
+            .collect();
+        paths.sort();
+        assert!(!paths.is_empty(), "no cases in {}", folder.display());
+        paths
+            .into_iter()
+            .map(|path| {
+                let name = path.file_name().expect("a file name").to_string_lossy().into_owned();
+                let text = std::fs::read_to_string(&path).expect("a readable case");
+                let case = Self::parse(&text).unwrap_or_else(|e| panic!("{name}: {e}"));
+                (name, case)
+            })
+            .collect()
+    }
+
     /// The text form, which [`RasterCase::parse`] reads back to the same case.
     #[must_use]
     pub fn to_text(&self) -> String {
