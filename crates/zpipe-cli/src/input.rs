@@ -8,7 +8,8 @@ use zpipe::fixed::MAX_IMAGE_SIZE;
 use zpipe::{
     Antialias, CullMode, Frequency, Light, Material, Object, PointLight, Scene, ShaderKind, Transform, Visibility,
 };
-use zpipe_io::{Error, MeshPart, default_scene, is_gltf, load_parts_within, load_scene_within};
+use zpipe_io::mesh_maps::{MapKeys, MeshMaps, Wanted, textured_shader, warn_unmapped};
+use zpipe_io::{Error, LoadOptions, MeshPart, default_scene, is_gltf, load_parts_within, load_scene_with};
 
 use crate::args::SceneArgs;
 
@@ -25,9 +26,10 @@ pub fn scene(args: &SceneArgs) -> Result<Scene, Error> {
 
 /// [`scene`], with `default` the scene without an input.
 pub fn scene_or(args: &SceneArgs, default: impl FnOnce() -> Result<Scene, Error>) -> Result<Scene, Error> {
+    let shader = args.shader.as_deref().and_then(ShaderKind::from_name);
     let mut scene = match &args.input {
         None => default()?,
-        Some(input) => load(Some(input), args.memory_limit)?,
+        Some(input) => load(Some(input), args.memory_limit, Textures::ForShader(shader))?,
     };
     // A glTF camera's aspect ratio (the image's, as loaded) decides the width from --height.
     if let (Some(path), Some(height), None) = (&args.input, args.height, args.width)
@@ -44,14 +46,30 @@ pub fn scene_or(args: &SceneArgs, default: impl FnOnce() -> Result<Scene, Error>
     Ok(scene)
 }
 
+/// Which of the textures that the input's mesh files name are decoded.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Textures {
+    /// Those the shader maps: this one (`--shader`), else the scene file's, else, for a mesh
+    /// given alone, the one that shows its textures ([`textured_shader`]).
+    ForShader(Option<ShaderKind>),
+    /// All of them (the viewer's keys switch shaders); the shader as for `ForShader(None)`.
+    All,
+}
+
 /// The scene a command line input names: the default scene, a scene file, a glTF file (with
 /// its camera and lights, if it has them), or a mesh fitted to the default camera.
-pub fn load(input: Option<&Path>, memory_limit: u64) -> Result<Scene, Error> {
+pub fn load(input: Option<&Path>, memory_limit: u64, textures: Textures) -> Result<Scene, Error> {
     match input {
         None => Ok(default_scene()),
-        Some(path) if is_scene_file(path) => load_scene_within(path, memory_limit),
-        Some(path) if is_gltf(path) => gltf_scene(path),
-        Some(mesh) => fitted_mesh_scene(mesh, memory_limit),
+        Some(path) if is_scene_file(path) => {
+            let (shader, all_textures) = match textures {
+                Textures::ForShader(shader) => (shader, false),
+                Textures::All => (None, true),
+            };
+            load_scene_with(path, LoadOptions { memory_limit, shader, all_textures }).map(|loaded| loaded.scene)
+        }
+        Some(path) if is_gltf(path) => gltf_scene(path, memory_limit, textures),
+        Some(mesh) => fitted_mesh_scene(mesh, memory_limit, textures),
     }
 }
 
@@ -62,20 +80,25 @@ pub fn is_scene_file(path: &Path) -> bool {
 
 /// The default camera, lights and material, looking at `mesh` (every part of it, each with
 /// its file's material) centred and scaled to fit.
-fn fitted_mesh_scene(mesh: &Path, memory_limit: u64) -> Result<Scene, Error> {
+fn fitted_mesh_scene(mesh: &Path, memory_limit: u64, textures: Textures) -> Result<Scene, Error> {
     let parts = load_parts_within(&mesh.to_string_lossy(), Path::new(""), memory_limit)?;
     let fit = Fit::of(&parts);
-    Ok(Scene::new(objects(parts, fit.transform())))
+    let (objects, shader) = model(parts, fit.transform(), memory_limit, textures)?;
+    let mut scene = Scene::new(objects);
+    scene.render.shader = shader;
+    Ok(scene)
 }
 
 /// A glTF file as it says: with its camera (the image width following its aspect ratio), or
 /// fitted like any mesh without one; with its lights, or the default lights placed as they
 /// would be around a fitted mesh.
-fn gltf_scene(path: &Path) -> Result<Scene, Error> {
+fn gltf_scene(path: &Path, memory_limit: u64, textures: Textures) -> Result<Scene, Error> {
     let gltf = zpipe_io::gltf::load(path)?;
     let fit = Fit::of(&gltf.parts);
     let transform = if gltf.camera.is_some() { Transform::default() } else { fit.transform() };
-    let mut scene = Scene::new(objects(gltf.parts, transform));
+    let (objects, shader) = model(gltf.parts, transform, memory_limit, textures)?;
+    let mut scene = Scene::new(objects);
+    scene.render.shader = shader;
     if let Some(camera) = gltf.camera {
         scene.camera = camera.camera;
         if let Some(aspect) = camera.aspect_ratio {
@@ -90,14 +113,32 @@ fn gltf_scene(path: &Path) -> Result<Scene, Error> {
     Ok(scene)
 }
 
-/// One object per part, all with `transform`, each with its file's material (or the default).
-fn objects(parts: Vec<MeshPart>, transform: Transform) -> Vec<Object> {
+/// One object per part, all with `transform`, each with its file's material (or the
+/// default) and the textures its file names that `textures` asks for; and the shader: the
+/// flag's, else the one that shows the model's textures, else the default.
+fn model(
+    parts: Vec<MeshPart>,
+    transform: Transform,
+    memory_limit: u64,
+    textures: Textures,
+) -> Result<(Vec<Object>, ShaderKind), Error> {
+    let shader = match textures {
+        Textures::ForShader(Some(shader)) => shader,
+        _ => textured_shader(&parts).unwrap_or_else(|| {
+            warn_unmapped(&parts);
+            ShaderKind::default()
+        }),
+    };
+    let wanted = if textures == Textures::All { Wanted::ALL } else { Wanted::for_shader(shader) };
+    let sources: Vec<_> = parts.iter().map(|part| part.material.clone()).collect();
     let object = |part: MeshPart| Object {
         transform,
         material: part.material.map_or_else(Material::default, |m| m.material),
         ..Object::new(Arc::new(part.mesh))
     };
-    parts.into_iter().map(object).collect()
+    let mut objects: Vec<Object> = parts.into_iter().map(object).collect();
+    MeshMaps::new(memory_limit).attach(&mut objects, &sources, wanted, MapKeys::default())?;
+    Ok((objects, shader))
 }
 
 /// How a mesh is centred and scaled to fit the default camera's view.

@@ -7,7 +7,8 @@ use crate::input;
 
 /// Shows what `args` describe until the window closes; the error is the one line to print.
 pub fn run(args: &ViewArgs) -> Result<(), String> {
-    let mut scene = input::load(args.input.as_deref(), args.memory_limit).map_err(|e| e.to_string())?;
+    let textures = input::Textures::All;
+    let mut scene = input::load(args.input.as_deref(), args.memory_limit, textures).map_err(|e| e.to_string())?;
     if let Some(w) = args.width {
         scene.image.width = w;
     }

@@ -10,18 +10,20 @@
 //! Buffers are checked against every buffer view and accessor before any is read, so a
 //! truncated or inconsistent file is an error, never an out-of-bounds read.
 
-use std::path::{Path, PathBuf};
-use std::sync::Arc;
+use std::path::Path;
 
 use ::gltf::khr_lights_punctual::Kind;
 use ::gltf::mesh::Mode;
 use base64::Engine;
 use glam::{DMat3, DMat4, DVec3, Vec2, Vec3};
-use zpipe::{Camera, DirectionalLight, Light, Material, Mesh, PointLight};
+use zpipe::{Camera, DirectionalLight, Light, Mesh, PointLight};
 
+use self::material::Materials;
 use crate::Error;
 use crate::meshes::MeshPart;
-use crate::mtl::{MaterialSource, TextureSource, warn};
+use crate::mtl::{MaterialSource, warn};
+
+mod material;
 
 /// What a glTF file holds that zpipe draws.
 #[derive(Clone, Debug, PartialEq)]
@@ -80,7 +82,18 @@ pub fn parse(bytes: &[u8], path: &Path) -> Result<GltfScene, Error> {
     check_accessors(&gltf.document, &buffers).map_err(fail)?;
     let scene = gltf.document.default_scene().or_else(|| gltf.document.scenes().next());
     let scene = scene.ok_or_else(|| fail("no scene".into()))?;
-    let mut walk = Walk { buffers: &buffers, dir, parts: Vec::new(), skipped: 0, camera: None, lights: Vec::new() };
+    let images = material::images(&gltf.document, &buffers, path, dir);
+    let reader = Materials { file: path, images: &images };
+    let materials: Vec<MaterialSource> = gltf.document.materials().map(|m| reader.material(&m)).collect();
+    let mut walk = Walk {
+        buffers: &buffers,
+        materials: &materials,
+        reader: &reader,
+        parts: Vec::new(),
+        skipped: 0,
+        camera: None,
+        lights: Vec::new(),
+    };
     for node in scene.nodes() {
         walk.node(&node, DMat4::IDENTITY, &mut Vec::new()).map_err(fail)?;
     }
@@ -206,7 +219,10 @@ fn check_accessors(document: &::gltf::Document, buffers: &[Vec<u8>]) -> Result<(
 /// The walk down the node tree, collecting what it finds.
 struct Walk<'a> {
     buffers: &'a [Vec<u8>],
-    dir: &'a Path,
+    /// The document's materials, read once.
+    materials: &'a [MaterialSource],
+    /// Reads the default material, of primitives without one.
+    reader: &'a Materials<'a>,
     parts: Vec<MeshPart>,
     /// Primitives of points or lines, not drawn.
     skipped: usize,
@@ -276,49 +292,11 @@ impl Walk<'_> {
             let uvs = uvs.into_f32().map(|[u, v]| Vec2::new(u, 1.0 - v)).collect();
             mesh = mesh.with_tex_coords(uvs, triangles).map_err(|e| e.to_string())?;
         }
-        Ok(Some(MeshPart { mesh, material: Some(self.material(&primitive.material())) }))
-    }
-
-    /// The material as Blinn-Phong: `kd` the base colour; rough surfaces lose the highlight
-    /// (`ks = 1 − roughness`) and widen it (the Blinn-Phong exponent `2/α² − 2` that matches
-    /// a microfacet distribution of roughness `α = roughness²`).
-    fn material(&self, m: &::gltf::Material) -> MaterialSource {
-        let pbr = m.pbr_metallic_roughness();
-        let [r, g, b, _] = pbr.base_color_factor();
-        let roughness = pbr.roughness_factor().clamp(0.0, 1.0);
-        let alpha = roughness * roughness;
-        let shininess = (2.0 / (alpha * alpha).max(f32::MIN_POSITIVE) - 2.0).clamp(MIN_EXPONENT, MAX_EXPONENT);
-        let material =
-            Material { kd: Vec3::new(r, g, b), ks: Vec3::splat(1.0 - roughness), shininess, ..Material::default() };
-        let texture = |t: Option<::gltf::Texture>| t.and_then(|t| self.texture(&t));
-        MaterialSource {
-            material,
-            kd_texture: texture(pbr.base_color_texture().map(|info| info.texture())),
-            normal_texture: texture(m.normal_texture().map(|info| info.texture())),
-        }
-    }
-
-    /// Where a texture's image is; `None` (with a warning) for a data URI that does not decode.
-    fn texture(&self, texture: &::gltf::Texture) -> Option<TextureSource> {
-        match texture.source().source() {
-            ::gltf::image::Source::View { view, mime_type } => {
-                let (start, end) = (view.offset(), view.offset() + view.length());
-                let data: Arc<[u8]> = self.buffers[view.buffer().index()][start..end].into();
-                Some(TextureSource::Bytes { data, mime_type: Some(mime_type.to_owned()) })
-            }
-            ::gltf::image::Source::Uri { uri, mime_type } if uri.starts_with("data:") => {
-                match read_uri(uri, self.dir) {
-                    Ok(data) => {
-                        Some(TextureSource::Bytes { data: data.into(), mime_type: mime_type.map(str::to_owned) })
-                    }
-                    Err(e) => {
-                        warn(&format!("texture {}: {e}; drawn without it", texture.index()));
-                        None
-                    }
-                }
-            }
-            ::gltf::image::Source::Uri { uri, .. } => Some(TextureSource::File(self.dir.join(PathBuf::from(uri)))),
-        }
+        let material = match primitive.material().index() {
+            Some(i) => self.materials[i].clone(),
+            None => self.reader.material(&primitive.material()),
+        };
+        Ok(Some(MeshPart { mesh, material: Some(material) }))
     }
 
     /// Keeps the first perspective camera; an orthographic one is skipped with a warning.
@@ -366,10 +344,6 @@ fn check_attributes(primitive: &::gltf::Primitive) -> Result<(), String> {
     check("the NORMAL", primitive.get(&Semantic::Normals), D::Vec3, &[T::F32])?;
     check("the TEXCOORD_0", primitive.get(&Semantic::TexCoords(0)), D::Vec2, &[T::F32, T::U8, T::U16])
 }
-
-/// The Blinn-Phong exponents a roughness maps to: from a rough (1) to a mirror-like (0) surface.
-const MIN_EXPONENT: f32 = 1.0;
-const MAX_EXPONENT: f32 = 10_000.0;
 
 /// The triangles of a primitive's indices; `None` for points and lines.
 fn triangles(mode: Mode, indices: &[u32]) -> Option<Vec<[u32; 3]>> {

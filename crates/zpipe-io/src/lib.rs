@@ -10,6 +10,7 @@ pub mod animation;
 mod error;
 pub mod gltf;
 pub mod image;
+pub mod mesh_maps;
 pub mod meshes;
 pub mod mtl;
 pub mod obj;
@@ -19,6 +20,8 @@ pub mod texture;
 
 pub use error::Error;
 pub use meshes::{MeshPart, default_scene, is_gltf, load_mesh, load_mesh_within, load_parts_within};
-pub use mtl::{MaterialSource, TextureSource};
-pub use scene_file::{LoadedScene, load_scene, load_scene_with_sources, load_scene_within};
+pub use mtl::{MaterialSource, TextureOrigin, TextureRef, TextureSource};
+pub use scene_file::{
+    LoadOptions, LoadedScene, load_scene, load_scene_with, load_scene_with_sources, load_scene_within,
+};
 pub use texture::{load_texture, load_texture_within};

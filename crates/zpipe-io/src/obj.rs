@@ -1,8 +1,8 @@
 //! Wavefront OBJ meshes, parsed by `tobj`.
 //!
 //! Polygons are fan-triangulated, relative (negative) indices resolved, points and lines
-//! (`p`, `l`) ignored, texture coordinates read but not used yet. Normals are kept only when
-//! *every* face has them, which is what `normals = "auto"` and `"file"` ask.
+//! (`p`, `l`) ignored. Normals and texture coordinates are kept only when *every* face has
+//! them, which is what `normals = "auto"` and `"file"` ask.
 //!
 //! `tobj` reports what went wrong but not where, so two things give errors their line: the
 //! reader given to `tobj` counts the lines it hands out (tobj stops at the first bad line,
@@ -120,10 +120,8 @@ impl Libraries {
                 self.missing = true;
                 Err(tobj::LoadError::OpenFileFailed)
             }
-            Ok(Some(library)) => {
-                let dir = file.parent().unwrap_or(Path::new("")).join(name);
-                let dir = dir.parent().unwrap_or(Path::new(""));
-                self.materials.extend(library.0.iter().map(|m| mtl::convert(m, dir)));
+            Ok(Some((library, materials))) => {
+                self.materials.extend(materials);
                 Ok(library)
             }
             Err(e) => {

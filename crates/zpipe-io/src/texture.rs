@@ -8,9 +8,10 @@
 use std::io::Cursor;
 use std::path::Path;
 
+use glam::Vec3;
 use image::{ImageFormat, ImageReader};
 use zpipe::Encoding;
-use zpipe::texture::{MAX_TEXTURE_SIZE, Texture};
+use zpipe::texture::{MAX_TEXTURE_SIZE, Texture, srgb_decode};
 
 use crate::Error;
 use crate::meshes::BUILTIN_PREFIX;
@@ -71,6 +72,34 @@ pub fn load_texture_within(
 
 /// A texture from the bytes of a PNG or JPEG file, or what is wrong with them.
 fn decode(bytes: &[u8], encoding: Encoding, memory_limit: u64) -> Result<Texture, String> {
+    let image = decode_rgb8(bytes, memory_limit)?;
+    Texture::from_rgb8(image.width(), image.height(), image.as_raw(), encoding).map_err(|e| e.to_string())
+}
+
+/// [`decode`] with every texel multiplied by `factor` (glTF's `baseColorFactor`); the same
+/// texels as [`decode`] for a factor of 1.
+pub(crate) fn decode_scaled(
+    bytes: &[u8],
+    encoding: Encoding,
+    factor: Vec3,
+    memory_limit: u64,
+) -> Result<Texture, String> {
+    if factor == Vec3::ONE {
+        return decode(bytes, encoding, memory_limit);
+    }
+    let image = decode_rgb8(bytes, memory_limit)?;
+    let channel = |b: u8| match encoding {
+        Encoding::Linear => f32::from(b) / 255.0,
+        Encoding::Srgb => srgb_decode(f32::from(b) / 255.0),
+    };
+    let texels =
+        image.as_raw().chunks_exact(3).map(|c| Vec3::new(channel(c[0]), channel(c[1]), channel(c[2])) * factor);
+    let texels = texels.collect();
+    Texture::new(image.width(), image.height(), texels).map_err(|e| e.to_string())
+}
+
+/// The 8-bit RGB image in the bytes of a PNG or JPEG file, or what is wrong with them.
+fn decode_rgb8(bytes: &[u8], memory_limit: u64) -> Result<image::RgbImage, String> {
     let format = if bytes.starts_with(PNG_SIGNATURE) {
         ImageFormat::Png
     } else if bytes.starts_with(JPEG_SIGNATURE) {
@@ -96,8 +125,8 @@ fn decode(bytes: &[u8], encoding: Encoding, memory_limit: u64) -> Result<Texture
         let (needed, limit) = (zpipe::budget::Bytes(needed), zpipe::budget::Bytes(memory_limit));
         return Err(format!("a {width}×{height} texture needs about {needed}, over the memory limit of {limit}"));
     }
-    let image = reader().decode().map_err(|e| format!("cannot decode the {name} data: {}", one_line(&e)))?.to_rgb8();
-    Texture::from_rgb8(image.width(), image.height(), image.as_raw(), encoding).map_err(|e| e.to_string())
+    let image = reader().decode().map_err(|e| format!("cannot decode the {name} data: {}", one_line(&e)))?;
+    Ok(image.to_rgb8())
 }
 
 /// The width and height in a PNG's header chunk (`IHDR`, which must come first).

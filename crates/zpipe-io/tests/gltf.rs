@@ -4,9 +4,9 @@
 use std::path::{Path, PathBuf};
 
 use glam::{DVec3, Vec2, Vec3};
-use zpipe::{DirectionalLight, Light, PointLight};
-use zpipe_io::TextureSource;
+use zpipe::{DirectionalLight, Encoding, Filter, Light, PointLight, Sampler, Wrap};
 use zpipe_io::gltf::{GltfScene, load};
+use zpipe_io::{TextureOrigin, TextureSource};
 
 fn data(name: &str) -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/gltf").join(name)
@@ -96,10 +96,66 @@ fn textures_are_kept_as_paths_or_bytes() {
         \"materials\": [{\"normalTexture\": {\"index\": 1}, \"pbrMetallicRoughness\": {\"baseColorTexture\": {\"index\": 0},";
     let scene = edited(material, with_textures).unwrap();
     let source = scene.parts[0].material.as_ref().unwrap();
-    let Some(TextureSource::File(path)) = &source.kd_texture else { panic!("{source:?}") };
+    let Some(TextureSource::File(path)) = source.kd_texture.as_ref().map(|t| &t.source) else { panic!("{source:?}") };
     assert_eq!(path.file_name().unwrap(), "spot.png");
-    let Some(TextureSource::Bytes { data, mime_type }) = &source.normal_texture else { panic!("{source:?}") };
+    let normal = source.normal_texture.as_ref().map(|t| &t.source);
+    let Some(TextureSource::Bytes { data, mime_type }) = normal else { panic!("{source:?}") };
     assert_eq!((&data[..], mime_type.as_deref()), (&[0u8, 1, 2][..], Some("image/png")));
+    // The base colour is sRGB times the factor (red); the normal map is data. No sampler:
+    // trilinear, repeating, exactly.
+    let (base, normal) = (source.kd_texture.as_ref().unwrap(), source.normal_texture.as_ref().unwrap());
+    assert_eq!((base.encoding, base.factor), (Encoding::Srgb, Vec3::X));
+    assert_eq!((normal.encoding, normal.factor), (Encoding::Linear, Vec3::ONE));
+    let file = scene_path(&scene);
+    assert_eq!(base.origin, TextureOrigin::Gltf { file: file.clone(), texture: 0, image: 0 });
+    assert_eq!(normal.origin, TextureOrigin::Gltf { file, texture: 1, image: 1 });
+    assert_eq!((base.sampler, base.notes.len()), (Some(Sampler::TRILINEAR), 0));
+}
+
+/// The file a scene loaded by [`edited`] came from, as its textures name it.
+fn scene_path(scene: &GltfScene) -> PathBuf {
+    match &scene.parts[0].material.as_ref().unwrap().kd_texture.as_ref().unwrap().origin {
+        TextureOrigin::Gltf { file, .. } => file.clone(),
+        other => panic!("{other:?}"),
+    }
+}
+
+#[test]
+fn what_a_sampler_asks_that_zpipe_cannot_do_is_noted() {
+    let material = "\"materials\": [\n  {\n   \"pbrMetallicRoughness\": {";
+    let with_textures = "\"samplers\": [{\"magFilter\": 9728, \"minFilter\": 9987, \"wrapS\": 33071, \"wrapT\": 10497}],
+        \"textures\": [{\"source\": 0, \"sampler\": 0}], \"images\": [{\"uri\": \"a.png\"}],
+        \"materials\": [{\"normalTexture\": {\"index\": 0, \"scale\": 0.5}, \"pbrMetallicRoughness\": {\"baseColorTexture\": {\"index\": 0},";
+    let scene = edited(material, with_textures).unwrap();
+    let source = scene.parts[0].material.as_ref().unwrap();
+    let (base, normal) = (source.kd_texture.as_ref().unwrap(), source.normal_texture.as_ref().unwrap());
+    assert_eq!(base.sampler, Some(Sampler { filter: Filter::Nearest, wrap: Wrap::Clamp }));
+    let file = scene_path(&scene).display().to_string();
+    assert_eq!(
+        base.notes,
+        [
+            format!(
+                "{file}: texture 0: magFilter NEAREST with minFilter LINEAR_MIPMAP_LINEAR has no zpipe \
+                 equivalent (one filter for both, trilinear the only mipmapped one); drawn nearest"
+            ),
+            format!(
+                "{file}: texture 0: wrapS CLAMP_TO_EDGE and wrapT REPEAT differ; zpipe wraps both axes alike, here as wrapS"
+            ),
+        ]
+    );
+    let scale = format!(
+        "{file}: material 0: normalTexture: its scale 0.5 is not applied (zpipe reads normal maps as they are)"
+    );
+    assert_eq!(normal.notes.last(), Some(&scale));
+}
+
+#[test]
+fn a_texture_on_another_coordinate_set_is_not_drawn() {
+    let material = "\"materials\": [\n  {\n   \"pbrMetallicRoughness\": {";
+    let with_texture = "\"textures\": [{\"source\": 0}], \"images\": [{\"uri\": \"a.png\"}],
+        \"materials\": [{\"pbrMetallicRoughness\": {\"baseColorTexture\": {\"index\": 0, \"texCoord\": 1},";
+    let scene = edited(material, with_texture).unwrap();
+    assert_eq!(scene.parts[0].material.as_ref().unwrap().kd_texture, None);
 }
 
 #[test]

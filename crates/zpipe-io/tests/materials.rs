@@ -5,7 +5,7 @@ use std::path::Path;
 
 use glam::Vec3;
 use zpipe::{Material, SceneRenderer, ShaderKind};
-use zpipe_io::{TextureSource, load_parts_within, load_scene_with_sources};
+use zpipe_io::{TextureOrigin, TextureSource, load_parts_within, load_scene_with_sources};
 
 const LIBRARY: &str = "# Two materials.
 newmtl red
@@ -59,10 +59,21 @@ fn an_obj_is_split_by_material_in_order_of_first_use() {
     let d = Material::default();
     let expected = Material { ka: Vec3::new(0.1, 0.0, 0.0), kd: Vec3::X, ks: Vec3::splat(0.5), shininess: 1.0 };
     assert_eq!(red.material, expected, "Ns 0 is raised to 1");
-    assert_eq!(red.kd_texture, Some(TextureSource::File(dir.path().join("lib/textures/red.png"))));
+    let red_texture = red.kd_texture.as_ref().unwrap();
+    assert_eq!(red_texture.source, TextureSource::File(dir.path().join("lib/textures/red.png")));
+    let origin = |library: &str, line, keyword: &str, name: &str| TextureOrigin::Mtl {
+        library: dir.path().join(library),
+        line,
+        keyword: keyword.into(),
+        name: name.into(),
+    };
+    assert_eq!(red_texture.origin, origin("lib/two.mtl", 7, "map_Kd", "textures/red.png"));
     let blue = parts[1].material.as_ref().unwrap();
     assert_eq!(blue.material, Material { kd: Vec3::Z, ..d }, "what the library leaves out is the default");
-    assert_eq!(blue.normal_texture, Some(TextureSource::File(dir.path().join("lib/blue_normal.png"))));
+    let blue_normal = blue.normal_texture.as_ref().unwrap();
+    assert_eq!(blue_normal.source, TextureSource::File(dir.path().join("lib/blue_normal.png")));
+    assert_eq!(blue_normal.origin, origin("lib/two.mtl", 11, "bump", "blue_normal.png"));
+    assert!(!blue_normal.origin.is_surely_normal_map(), "bump may hold heights");
     assert_eq!(parts[2].material, None, "usemtl of an unknown material");
     // The blue part holds only its own three vertices.
     assert_eq!(parts[1].mesh.positions().len(), 3);
@@ -119,4 +130,27 @@ fn a_damaged_library_is_an_error_or_materials_never_a_panic() {
         }
     }
     assert!(outcomes[0] > 0 && outcomes[1] > 0, "{outcomes:?}");
+}
+
+#[test]
+fn norm_is_the_normal_map_over_bump_and_lines_are_counted_per_material() {
+    let dir = tempfile::tempdir().unwrap();
+    let library = "newmtl first\nmap_Kd a.png\n\nnewmtl second\nnorm n.png\nbump -bm 2 h.png\nmap_Kd b.png\n";
+    std::fs::write(dir.path().join("l.mtl"), library).unwrap();
+    let obj = "mtllib l.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nusemtl first\nf 1 2 3\nusemtl second\nf 3 2 1\n";
+    std::fs::write(dir.path().join("m.obj"), obj).unwrap();
+    let parts = load_parts_within("m.obj", dir.path(), u64::MAX).unwrap();
+    let texture = |part: usize, normal: bool| {
+        let source = parts[part].material.as_ref().unwrap();
+        let texture = if normal { &source.normal_texture } else { &source.kd_texture };
+        texture.as_ref().map(|t| t.origin.clone())
+    };
+    let at = |line, keyword: &str, name: &str| {
+        Some(TextureOrigin::Mtl { library: dir.path().join("l.mtl"), line, keyword: keyword.into(), name: name.into() })
+    };
+    assert_eq!(texture(0, false), at(2, "map_Kd", "a.png"));
+    assert_eq!(texture(0, true), None);
+    assert_eq!(texture(1, false), at(7, "map_Kd", "b.png"));
+    assert_eq!(texture(1, true), at(5, "norm", "n.png"));
+    assert!(texture(1, true).unwrap().is_surely_normal_map());
 }

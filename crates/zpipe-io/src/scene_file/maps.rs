@@ -14,6 +14,7 @@ use zpipe::{Encoding, Filter, Mesh, Object, Sampler, ShaderKind, Texture, Wrap};
 use super::fields::{Field, Section};
 use super::{Result, normalize};
 use crate::Error;
+use crate::mesh_maps::MapKeys;
 use crate::meshes::BUILTIN_PREFIX;
 use crate::texture::{BUILTIN_TEXTURES, load_texture_within};
 
@@ -40,24 +41,32 @@ pub(super) struct MapSpecs {
     diffuse: Option<MapSpec>,
     height: Option<MapSpec>,
     normal: Option<MapSpec>,
-    sampler: Sampler,
+    /// `filter`, `wrap` and `texture_encoding` as given, which apply to the mesh file's
+    /// textures too.
+    keys: MapKeys,
+}
+
+impl MapSpecs {
+    /// The keys that also apply to the mesh file's textures.
+    pub(super) fn keys(&self) -> MapKeys {
+        self.keys
+    }
 }
 
 /// Reads the texture keys of a material table. Height and normal maps are data, so they are
 /// always decoded linearly; `texture_encoding` applies to `texture`.
 pub(super) fn map_specs(s: &Section) -> Result<MapSpecs> {
-    let d = Sampler::default();
-    let encoding = s.read("texture_encoding", Encoding::Linear, |f| f.choice(Encoding::NAMES))?;
-    let sampler = Sampler {
-        filter: s.read("filter", d.filter, |f| f.choice(Filter::NAMES))?,
-        wrap: s.read("wrap", d.wrap, |f| f.choice(Wrap::NAMES))?,
+    let keys = MapKeys {
+        filter: s.read("filter", None, |f| f.choice(Filter::NAMES).map(Some))?,
+        wrap: s.read("wrap", None, |f| f.choice(Wrap::NAMES).map(Some))?,
+        encoding: s.read("texture_encoding", None, |f| f.choice(Encoding::NAMES).map(Some))?,
     };
     let map = |key: &str, encoding| s.field(key).map(|f| map_spec(&f, encoding)).transpose();
     Ok(MapSpecs {
-        diffuse: map("texture", encoding)?,
+        diffuse: map("texture", keys.encoding.unwrap_or(Encoding::Linear))?,
         height: map("height_map", Encoding::Linear)?,
         normal: map("normal_map", Encoding::Linear)?,
-        sampler,
+        keys,
     })
 }
 
@@ -121,7 +130,10 @@ impl<'a> TextureLoader<'a> {
             diffuse: self.one(specs.diffuse)?,
             height: self.one(specs.height)?,
             normal: self.one(specs.normal)?,
-            sampler: specs.sampler,
+            sampler: Sampler {
+                filter: specs.keys.filter.unwrap_or_default(),
+                wrap: specs.keys.wrap.unwrap_or_default(),
+            },
         })
     }
 

@@ -22,6 +22,7 @@ use zpipe::{
 
 use self::fields::{Context, Field, Range, Section, show_vec};
 use self::maps::{MapSpecs, TextureLoader, check_shader_maps, map_specs};
+use crate::mesh_maps::{MeshMaps, Wanted};
 use crate::meshes::{BUILTIN_MESHES, BUILTIN_PREFIX, load_parts_within};
 use crate::{Error, MaterialSource};
 
@@ -76,8 +77,36 @@ pub fn load_scene_within(path: &Path, memory_limit: u64) -> Result<Scene> {
 /// # Errors
 /// As [`load_scene_within`].
 pub fn load_scene_with_sources(path: &Path, memory_limit: u64) -> Result<LoadedScene> {
+    load_scene_with(path, LoadOptions { memory_limit, ..LoadOptions::default() })
+}
+
+/// What [`load_scene_with`] is told beyond the file.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct LoadOptions {
+    /// Refuse a mesh file or texture that would need more than this many bytes.
+    pub memory_limit: u64,
+    /// The shader to use instead of `[render].shader` (the command line's `--shader`), so
+    /// that the textures it maps are loaded and checked.
+    pub shader: Option<ShaderKind>,
+    /// Decode every texture the mesh files name, not only those the shader maps (for the
+    /// viewer, whose keys switch shaders).
+    pub all_textures: bool,
+}
+
+impl Default for LoadOptions {
+    fn default() -> Self {
+        Self { memory_limit: u64::MAX, shader: None, all_textures: false }
+    }
+}
+
+/// [`load_scene_with_sources`] as `options` say.
+///
+/// # Errors
+/// As [`load_scene_within`], and what [`MeshMaps::attach`] reports for a texture a mesh file
+/// names.
+pub fn load_scene_with(path: &Path, options: LoadOptions) -> Result<LoadedScene> {
     let text = std::fs::read_to_string(path).map_err(|e| Error::io(path, e))?;
-    parse(&text, path, path.parent().unwrap_or(Path::new(".")), memory_limit)
+    parse(&text, path, path.parent().unwrap_or(Path::new(".")), options)
 }
 
 /// The same for scene text already in memory; `file` names it in errors, `base_dir` resolves
@@ -87,11 +116,11 @@ pub fn load_scene_with_sources(path: &Path, memory_limit: u64) -> Result<LoadedS
 /// [`Error::Syntax`] for invalid TOML, [`Error::Scene`] for a value that is missing, unknown,
 /// of the wrong type or out of range, and whatever [`crate::load_mesh`] reports for a mesh.
 pub fn parse_scene(text: &str, file: &Path, base_dir: &Path) -> Result<Scene> {
-    parse(text, file, base_dir, u64::MAX).map(|loaded| loaded.scene)
+    parse(text, file, base_dir, LoadOptions::default()).map(|loaded| loaded.scene)
 }
 
-/// [`parse_scene`] with a memory limit for its mesh files.
-fn parse(text: &str, file: &Path, base_dir: &Path, memory_limit: u64) -> Result<LoadedScene> {
+/// [`parse_scene`] as `options` say.
+fn parse(text: &str, file: &Path, base_dir: &Path, options: LoadOptions) -> Result<LoadedScene> {
     let doc = Value::Table(text.parse().map_err(|e| syntax_error(text, file, &e))?);
     let cx = Context { file, base_dir };
     let top = Field { cx: &cx, path: TOP.into(), value: &doc }.table(TOP_KEYS)?;
@@ -104,8 +133,17 @@ fn parse(text: &str, file: &Path, base_dir: &Path, memory_limit: u64) -> Result<
     if let Some(lights) = lights(&top)? {
         scene.lights = lights;
     }
-    let mut textures = TextureLoader::new(file, base_dir, memory_limit);
-    let loaded = load_meshes(objects(&top)?, base_dir, memory_limit, &mut textures)?;
+    if let Some(shader) = options.shader {
+        scene.render.shader = shader;
+    }
+    let memory_limit = options.memory_limit;
+    let wanted = if options.all_textures { Wanted::ALL } else { Wanted::for_shader(scene.render.shader) };
+    let mut loaders = Loaders {
+        scene_maps: TextureLoader::new(file, base_dir, memory_limit),
+        mesh_maps: MeshMaps::new(memory_limit),
+        wanted,
+    };
+    let loaded = load_meshes(objects(&top)?, base_dir, memory_limit, &mut loaders)?;
     scene.objects = loaded.objects;
     check_shader_maps(file, scene.render.shader, &scene.objects)?;
     Ok(LoadedScene { scene, sources: loaded.sources, entries: loaded.entries })
@@ -380,7 +418,7 @@ fn mesh_source(f: &Field) -> Result<MeshSource> {
 
 /// `path` without `.` components and with `dir/..` pairs removed, without asking the file
 /// system (the path may not exist).
-fn normalize(path: &Path) -> PathBuf {
+pub(crate) fn normalize(path: &Path) -> PathBuf {
     let mut out = PathBuf::new();
     for component in path.components() {
         match component {
@@ -394,15 +432,18 @@ fn normalize(path: &Path) -> PathBuf {
     out
 }
 
+/// What loads the textures of a scene's objects: its own keys', then its mesh files' maps.
+struct Loaders<'a> {
+    scene_maps: TextureLoader<'a>,
+    mesh_maps: MeshMaps,
+    /// The mesh files' maps to decode.
+    wanted: Wanted,
+}
+
 /// Loads each mesh once and gives the objects that name it the same `Arc`s. An object whose
 /// mesh file has several materials becomes one object per material, with the same transform
-/// and texture maps.
-fn load_meshes(
-    specs: Vec<ObjectSpec>,
-    base_dir: &Path,
-    memory_limit: u64,
-    textures: &mut TextureLoader,
-) -> Result<Loaded> {
+/// and texture maps: the scene's keys, then the maps the mesh file names for that material.
+fn load_meshes(specs: Vec<ObjectSpec>, base_dir: &Path, memory_limit: u64, loaders: &mut Loaders) -> Result<Loaded> {
     type Parts = Arc<Vec<(Arc<Mesh>, Option<MaterialSource>)>>;
     let mut loaded: HashMap<MeshKey, Parts> = HashMap::new();
     let mut result = Loaded::default();
@@ -415,16 +456,19 @@ fn load_meshes(
                 Arc::clone(entry.insert(Arc::new(parts)))
             }
         };
+        let first = result.objects.len();
         for (mesh, source) in parts.iter() {
             let base = source.as_ref().map_or_else(Material::default, |s| s.material);
             let material = spec.material.over(base);
-            let maps = textures.load(spec.maps.clone(), mesh, &spec.mesh.spec)?;
+            let maps = loaders.scene_maps.load(spec.maps.clone(), mesh, &spec.mesh.spec)?;
             let object =
                 Object { mesh: Arc::clone(mesh), transform: spec.transform, normals: spec.normals, material, maps };
             result.objects.push(object);
             result.sources.push(source.clone());
             result.entries.push(entry);
         }
+        let (objects, sources) = (&mut result.objects[first..], &result.sources[first..]);
+        loaders.mesh_maps.attach(objects, sources, loaders.wanted, spec.maps.keys())?;
     }
     Ok(result)
 }
