@@ -13,6 +13,7 @@ use zpipe::clip::ClipVolume;
 use zpipe::framebuffer::{Framebuffer, PixelRect, Tile};
 use zpipe::mesh::Vertex;
 use zpipe::raster;
+use zpipe::samples::SamplePattern;
 use zpipe::setup::{ScreenVertex, SetUp, TriangleSetup, setup_mesh_triangle};
 use zpipe::shading::{NormalColor, PerPixel, Spaces};
 use zpipe::vertex::{self, ShadedVertices};
@@ -117,7 +118,13 @@ fn rasterize(c: &mut Criterion) {
             b.iter(|| {
                 tile.clear_visibility(Some(1.0));
                 for (id, tri) in tris.iter().enumerate() {
-                    raster::resolve_visibility(tri, id as u32, DepthMode::LESS_WRITE, tile);
+                    raster::resolve_sample_visibility(
+                        tri,
+                        id as u32,
+                        DepthMode::LESS_WRITE,
+                        SamplePattern::SINGLE,
+                        tile,
+                    );
                 }
             });
         });

@@ -253,8 +253,8 @@ impl<V: Varyings> Pipeline<V> {
                                 continue;
                             };
                             let forward = Some((shader(attrs.draw), &attrs));
-                            raster::rasterize_samples(tri, pattern, &mut tile, |plane, x, y, e| {
-                                shaded += fragment_op(forward, tri, id, e, (x, y), depth, plane.pixel_mut(x, y));
+                            raster::rasterize_samples(tri, pattern, &mut tile, |xy, e, sample| {
+                                shaded += fragment_op(forward, tri, id, e, xy, depth, sample);
                             });
                         }
                     }

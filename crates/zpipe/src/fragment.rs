@@ -17,10 +17,12 @@
 //! (SSAA, the simple reference) shades every sample at its own position instead.
 
 use glam::Vec3;
+use wide::bytemuck::cast;
+use wide::i32x4;
 
 use crate::fixed::pixel_centre;
 use crate::framebuffer::{NO_TRIANGLE, PixelMut, Tile};
-use crate::samples::{MAX_SAMPLES, SamplePattern};
+use crate::samples::SamplePattern;
 use crate::setup::{Edge, Interpolants, TriangleSetup};
 use crate::shader::{Fragment, Shader, Varyings};
 use crate::shading::real::LANES;
@@ -88,6 +90,19 @@ pub fn shade_forward<S: Shader>(
     true
 }
 
+/// The mask of the samples whose visibility in `ids` is `id`, four at a time.
+#[inline]
+fn samples_showing(ids: &[u32], id: u32) -> u32 {
+    let mut groups = ids.chunks_exact(4);
+    let mut mask = 0;
+    for (g, group) in groups.by_ref().enumerate() {
+        let group = i32x4::from(cast::<[u32; 4], [i32; 4]>(group.try_into().expect("four samples")));
+        mask |= (group.simd_eq(i32x4::splat(id as i32)).to_bitmask() as u32) << (4 * g);
+    }
+    let done = ids.len() & !3;
+    groups.remainder().iter().enumerate().fold(mask, |m, (s, &i)| m | u32::from(i == id) << (done + s))
+}
+
 /// The triangle a run of pixels shows, with what shading each of them needs.
 #[derive(Clone, Copy)]
 struct Visible<'t, V> {
@@ -113,7 +128,8 @@ struct Batch<V> {
 }
 
 /// Where a fragment's colour goes: the pixel's offset in the tile and the mask of its
-/// samples (in `u32`s, so that a target is as small as a `usize`).
+/// samples, or one sample's storage index and 1 (in `u32`s, so that a target is as small as a
+/// `usize`).
 type Target = (u32, u32);
 
 impl<V: Varyings> Batch<V> {
@@ -130,36 +146,38 @@ impl<V: Varyings> Batch<V> {
 /// Where the colours of a tile's fragments go.
 struct Colors<'a> {
     color: &'a mut [Vec3],
-    /// Values per sample plane (0 when writing one plane).
-    plane: usize,
-    /// The mask of all samples of a pixel (0 when writing one plane): a pixel whose samples
+    /// Samples per pixel when targets are pixels; 0 when they are single samples.
+    samples: usize,
+    /// The mask of all samples of a pixel (0 when targets are samples): a pixel whose samples
     /// all get one colour is stored once and marked uniform.
     all: u32,
     uniform: &'a mut [bool],
 }
 
 impl Colors<'_> {
-    /// Colours that go to one sample plane.
+    /// Colours that go to single samples.
     fn single(color: &mut [Vec3]) -> Colors<'_> {
-        Colors { color, plane: 0, all: 0, uniform: &mut [] }
+        Colors { color, samples: 0, all: 0, uniform: &mut [] }
     }
 
-    /// Writes `c` to the samples in `mask` of the pixel at `offset`.
-    #[inline]
+    /// Writes `c` to the samples in `mask` of the pixel at `offset` (or to the sample at
+    /// `offset`).
+    #[inline(always)]
     fn write(&mut self, (offset, mask): Target, c: Vec3) {
         let offset = offset as usize;
-        if self.plane == 0 {
+        if self.samples == 0 {
             self.color[offset] = c;
             return;
         }
+        let first = offset * self.samples;
         if mask == self.all {
-            (self.color[offset], self.uniform[offset]) = (c, true);
+            (self.color[first], self.uniform[offset]) = (c, true);
             return;
         }
         self.uniform[offset] = false;
         let mut mask = mask;
         while mask != 0 {
-            self.color[mask.trailing_zeros() as usize * self.plane + offset] = c;
+            self.color[first + mask.trailing_zeros() as usize] = c;
             mask &= mask - 1;
         }
     }
@@ -177,12 +195,17 @@ pub fn shade_tile<'t, S: Shader + 't>(
     background: Option<Vec3>,
     (pattern, antialias): (SamplePattern, Antialias),
 ) -> u64 {
-    let mut shading = Shading { triangle, shader, batch: None, current: None, shaded: 0 };
-    if tile.samples > 1 && antialias == Antialias::Msaa {
-        shading.pixels(tile, background);
-    } else {
-        for (s, offset) in pattern.offsets().enumerate() {
-            shading.samples(&mut tile.plane(s), offset.map(i64::from), background);
+    let mut shading = Shading { triangle, shader, batch: None, recent: [None, None], newest: 0, shaded: 0 };
+    let msaa = antialias == Antialias::Msaa;
+    match tile.samples {
+        2 if msaa => shading.pixels::<2>(tile, background),
+        4 if msaa => shading.pixels::<4>(tile, background),
+        8 if msaa => shading.pixels::<8>(tile, background),
+        16 if msaa => shading.pixels::<16>(tile, background),
+        _ => {
+            for (s, offset) in pattern.offsets().enumerate() {
+                shading.samples(tile, s, offset.map(i64::from), background);
+            }
         }
     }
     shading.shaded
@@ -193,8 +216,11 @@ struct Shading<'t, V, T, D> {
     triangle: T,
     shader: D,
     batch: Option<Batch<V>>,
-    /// Neighbouring pixels mostly show the same triangle: it is looked up once per run.
-    current: Option<Visible<'t, V>>,
+    /// The last two triangles shaded, `newest` the later. Neighbouring pixels mostly show
+    /// the same triangle, and pixels along an edge (with multisampling) the same two: each
+    /// is looked up once per run.
+    recent: [Option<Visible<'t, V>>; 2],
+    newest: usize,
     shaded: u64,
 }
 
@@ -203,14 +229,15 @@ where
     T: Fn(u32) -> (&'t TriangleSetup, Interpolants<S::Varyings>),
     D: Fn(u32) -> &'t S,
 {
-    /// One sample plane, each sample shaded at its own position `offset` from the centre.
-    fn samples(&mut self, plane: &mut Tile<'_>, offset: [i64; 2], background: Option<Vec3>) {
-        let (rect, size) = (plane.rect, plane.size as usize);
-        let mut colors = Colors::single(plane.color);
+    /// Sample `s` of every pixel, shaded at its own position `offset` from the centre.
+    fn samples(&mut self, tile: &mut Tile<'_>, s: usize, offset: [i64; 2], background: Option<Vec3>) {
+        let (rect, size, samples) = (tile.rect, tile.size as usize, tile.samples);
+        let mut colors = Colors::single(tile.color);
         for y in rect.y0..rect.y1 {
+            let row = (y - rect.y0) as usize * size;
             for x in rect.x0..rect.x1 {
-                let i = (y - rect.y0) as usize * size + (x - rect.x0) as usize;
-                match plane.visibility[i] {
+                let i = (row + (x - rect.x0) as usize) * samples + s;
+                match tile.visibility[i] {
                     NO_TRIANGLE => background.into_iter().for_each(|b| colors.color[i] = b),
                     id => {
                         let at = [pixel_centre(i64::from(x)) + offset[0], pixel_centre(i64::from(y)) + offset[1]];
@@ -224,36 +251,31 @@ where
 
     /// Every pixel of a multisampled tile, shaded once at its centre for each triangle its
     /// samples show.
-    fn pixels(&mut self, tile: &mut Tile<'_>, background: Option<Vec3>) {
-        let (samples, plane, rect, size) = (tile.samples, tile.plane_len(), tile.rect, tile.size as usize);
-        let all = (1u32 << samples) - 1;
-        let mut colors = Colors { color: tile.color, plane, all, uniform: tile.uniform };
+    fn pixels<const N: usize>(&mut self, tile: &mut Tile<'_>, background: Option<Vec3>) {
+        debug_assert_eq!(tile.samples, N);
+        let (rect, size) = (tile.rect, tile.size as usize);
+        let all = (1u32 << N) - 1;
+        let mut colors = Colors { color: tile.color, samples: N, all, uniform: tile.uniform };
         let visibility = &*tile.visibility;
-        let mut ids = [NO_TRIANGLE; MAX_SAMPLES];
+        let width = (rect.x1 - rect.x0) as usize;
         for y in rect.y0..rect.y1 {
-            for x in rect.x0..rect.x1 {
-                let offset = (y - rect.y0) as usize * size + (x - rect.x0) as usize;
-                let mut shade = |id: u32, mask: u32| {
-                    if id != NO_TRIANGLE {
-                        let centre = [pixel_centre(i64::from(x)), pixel_centre(i64::from(y))];
-                        self.push(id, centre, (x, y), (offset as u32, mask), &mut colors);
-                    } else if let Some(background) = background {
-                        colors.write((offset as u32, mask), background);
-                    }
-                };
-                // Most pixels show one triangle (or none) in every sample.
-                let first = visibility[offset];
-                if (1..samples).all(|s| visibility[s * plane + offset] == first) {
-                    shade(first, all);
-                    continue;
-                }
-                (0..samples).for_each(|s| ids[s] = visibility[s * plane + offset]);
+            let row = (y - rect.y0) as usize * size;
+            let (pixels, _) = visibility[row * N..][..width * N].as_chunks::<N>();
+            for ((x, ids), offset) in (rect.x0..).zip(pixels).zip(row..) {
+                // Each triangle the samples show, with the samples that show it: mostly one
+                // triangle (or none) in all of them.
                 let mut todo = all;
                 while todo != 0 {
                     let id = ids[todo.trailing_zeros() as usize];
-                    let mask = (0..samples).filter(|&s| ids[s] == id).fold(0, |m, s| m | 1 << s);
+                    let mask = samples_showing(ids, id);
                     todo &= !mask;
-                    shade(id, mask);
+                    let target = (offset as u32, mask);
+                    if id != NO_TRIANGLE {
+                        let centre = [pixel_centre(i64::from(x)), pixel_centre(i64::from(y))];
+                        self.push(id, centre, (x, y), target, &mut colors);
+                    } else if let Some(background) = background {
+                        colors.write(target, background);
+                    }
                 }
             }
         }
@@ -264,13 +286,7 @@ where
     /// samples `target`, shading the batch first when it is full or for another draw.
     #[inline(always)]
     fn push(&mut self, id: u32, at: [i64; 2], xy: (u32, u32), target: Target, colors: &mut Colors<'_>) {
-        let v = match self.current {
-            Some(v) if v.id == id => v,
-            _ => *self.current.insert(Visible::new(id, (self.triangle)(id))),
-        };
-        let e = v.edges.map(|edge| edge.at(at[0], at[1]));
-        let fragment = fragment_at((v.tri, &v.attrs), e, xy);
-        let draw = v.attrs.draw;
+        let (fragment, draw) = self.fragment(id, at, xy);
         // Built only for the first fragment: a batch is several hundred bytes to copy.
         let b = match &mut self.batch {
             Some(b) => b,
@@ -282,6 +298,23 @@ where
         }
         (b.fragments[b.len], b.targets[b.len]) = (fragment, target);
         b.len += 1;
+    }
+
+    /// The fragment of triangle `id` at sub-pixel point `at` of pixel `xy`, and its draw; the
+    /// triangle is looked up unless it is one of the last two.
+    #[inline(always)]
+    fn fragment(&mut self, id: u32, at: [i64; 2], xy: (u32, u32)) -> (Fragment<S::Varyings>, u32) {
+        let shows = |slot: &Option<Visible<'t, S::Varyings>>| slot.as_ref().is_some_and(|v| v.id == id);
+        let older = 1 - self.newest;
+        if !shows(&self.recent[self.newest]) {
+            if !shows(&self.recent[older]) {
+                self.recent[older] = Some(Visible::new(id, (self.triangle)(id)));
+            }
+            self.newest = older;
+        }
+        let v = self.recent[self.newest].as_ref().expect("just looked up");
+        let e = v.edges.map(|edge| edge.at(at[0], at[1]));
+        (fragment_at((v.tri, &v.attrs), e, xy), v.attrs.draw)
     }
 
     /// Shades the queued fragments and writes their colours.

@@ -8,12 +8,13 @@
 //! writes the pixels of empty tiles.
 //!
 //! With several samples per pixel (multisampling), every pixel has a colour, depth and
-//! visibility per sample; a tile stores them as one plane of `tile_size²` values per sample,
-//! so each sample plane looks like a single-sampled tile to the rasterizer ([`Tile::plane`]).
+//! visibility per sample, stored side by side: sample `s` of the pixel at offset `i` in its
+//! tile is at `i · samples + s`. So a row of samples is as contiguous as a row of pixels,
+//! and the rasterizer's vector lanes can be samples ([`crate::raster`]).
 //! A pixel's colour is the mean of its samples' ([`crate::resolve`]). Most pixels show one
 //! triangle in all their samples, so their samples have one colour: such a pixel is marked
-//! *uniform* and only its first plane holds the colour ("colour compression", as GPUs do),
-//! which saves writing and reading the other planes. Every reader goes through the mark.
+//! *uniform* and only its first sample holds the colour ("colour compression", as GPUs do),
+//! which saves writing and reading the others. Every reader goes through the mark.
 //!
 //! Each tile of `tile_size × tile_size` pixels is one contiguous block of every buffer, so
 //! the raster stage hands every worker thread a disjoint `&mut` tile ([`Framebuffer::tiles_mut`])
@@ -86,8 +87,9 @@ pub struct Framebuffer {
 pub enum TileColors<'a> {
     /// Every pixel has this colour (a pending clear).
     Uniform(Vec3),
-    /// `size²` colours per sample, row-major inside the tile, plane after plane, and per
-    /// pixel whether all its samples have the first plane's colour (with one sample, unused).
+    /// `size²` pixels' colours, row-major inside the tile, each pixel's samples side by side,
+    /// and per pixel whether all its samples have the first one's colour (with one sample,
+    /// unused).
     Stored(&'a [Vec3], &'a [bool]),
 }
 
@@ -111,23 +113,25 @@ pub struct Tile<'a> {
     pub rect: PixelRect,
     /// Side of the square tile storage.
     pub size: u32,
-    /// Samples per pixel: the number of planes.
+    /// Samples per pixel.
     pub samples: usize,
-    /// Colour, `size × size` per sample, row-major inside the tile, plane after plane.
+    /// Colour of `size × size` pixels, row-major inside the tile, each pixel's samples side
+    /// by side.
     pub color: &'a mut [Vec3],
     /// Depth, laid out as the colour.
     pub depth: &'a mut [f32],
     /// Visibility, laid out as the colour.
     pub visibility: &'a mut [u32],
-    /// Per pixel (with several samples), whether its samples all have the colour in the
-    /// first plane, the other planes being stale; with one sample, one unused mark.
+    /// Per pixel (with several samples), whether its samples all have the colour of the
+    /// first one, the others being stale; with one sample, one unused mark.
     pub uniform: &'a mut [bool],
     /// A clear that the pixels do not show yet.
     pending: &'a mut Option<Clear>,
 }
 
 impl Tile<'_> {
-    /// The storage index of image pixel `(x, y)`, which must lie in [`Tile::rect`].
+    /// The index in the tile of image pixel `(x, y)`, which must lie in [`Tile::rect`]; its
+    /// samples are stored from `offset · samples` on.
     #[inline]
     #[must_use]
     pub fn offset(&self, x: u32, y: u32) -> usize {
@@ -135,46 +139,23 @@ impl Tile<'_> {
         ((y - self.rect.y0) * self.size + (x - self.rect.x0)) as usize
     }
 
-    /// Values per sample plane: the distance between a pixel's samples in storage.
+    /// Sample `s` of pixel `(x, y)`, which must lie in [`Tile::rect`]. Writing the colour of
+    /// a multisampled pixel needs the tile [`Tile::expand`]ed first.
     #[inline]
-    #[must_use]
-    pub fn plane_len(&self) -> usize {
-        (self.size * self.size) as usize
-    }
-
-    /// Pixel `(x, y)`, which must lie in [`Tile::rect`]: its first sample.
-    #[inline]
-    pub fn pixel_mut(&mut self, x: u32, y: u32) -> PixelMut<'_> {
-        let i = self.offset(x, y);
+    pub fn sample_mut(&mut self, x: u32, y: u32, s: usize) -> PixelMut<'_> {
+        debug_assert!(s < self.samples);
+        let i = self.offset(x, y) * self.samples + s;
         PixelMut { color: &mut self.color[i], depth: &mut self.depth[i], visibility: &mut self.visibility[i] }
     }
 
-    /// Sample plane `s` of the tile, as a single-sampled tile. Writing its colours needs the
-    /// tile [`Tile::expand`]ed first.
-    #[inline]
-    pub fn plane(&mut self, s: usize) -> Tile<'_> {
-        debug_assert!(s < self.samples);
-        let plane = s * self.plane_len()..(s + 1) * self.plane_len();
-        Tile {
-            index: self.index,
-            rect: self.rect,
-            size: self.size,
-            samples: 1,
-            color: &mut self.color[plane.clone()],
-            depth: &mut self.depth[plane.clone()],
-            visibility: &mut self.visibility[plane],
-            uniform: &mut [],
-            pending: self.pending,
-        }
-    }
-
     /// Writes the colour of every uniform pixel into all its samples and drops the marks, so
-    /// that each plane holds its samples' colours.
+    /// that every sample holds its own colour.
     pub fn expand(&mut self) {
-        let plane = self.plane_len();
+        let samples = self.samples;
         for (pixel, uniform) in self.uniform.iter_mut().enumerate().filter(|(_, u)| **u) {
-            let color = self.color[pixel];
-            (1..self.samples).for_each(|s| self.color[s * plane + pixel] = color);
+            let first = pixel * samples;
+            let color = self.color[first];
+            self.color[first + 1..first + samples].fill(color);
             *uniform = false;
         }
     }
@@ -358,10 +339,10 @@ impl Framebuffer {
         mean((0..self.samples()).map(|s| self.sample_color(x, y, s)))
     }
 
-    /// Whether every sample of pixel `(x, y)` is stored in the first plane.
+    /// Whether every sample of pixel `(x, y)` has the colour of its first one.
     fn is_uniform(&self, x: u32, y: u32) -> bool {
         let (tile, i) = self.offset(x, y, 0);
-        let pixel = i - tile * self.tile_len();
+        let pixel = (i - tile * self.tile_len()) / self.samples();
         self.samples() > 1 && self.pending[tile].is_none() && self.uniform[tile * self.marks_per_tile() + pixel]
     }
 
@@ -413,8 +394,8 @@ impl Framebuffer {
         assert!(s < self.samples(), "sample {s} of {}", self.samples());
         let size = self.tile_size;
         let tile = (y / size * self.tiles_x + x / size) as usize;
-        let plane = (size * size) as usize;
-        (tile, tile * self.tile_len() + s * plane + ((y % size) * size + x % size) as usize)
+        let pixel = ((y % size) * size + x % size) as usize;
+        (tile, tile * self.tile_len() + pixel * self.samples() + s)
     }
 }
 

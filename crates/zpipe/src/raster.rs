@@ -5,17 +5,18 @@
 //! the fragment stage turns into depth and interpolation weights.
 //!
 //! Edge functions are stepped incrementally in exact integers (`E += dx · 256` per pixel), so
-//! every value equals the one [`crate::raster_ref`] computes from scratch. A multisampled
-//! tile is rasterized sample plane by sample plane, each as a single-sampled tile with the
-//! triangle moved by the sample's offset ([`crate::samples`]).
+//! every value equals the one [`crate::raster_ref`] computes from scratch. A sample of a
+//! multisampled pixel is decided as the pixel centre of the triangle moved by the sample's
+//! offset ([`crate::samples`]), or, four samples at a time, from the centre's edge values
+//! plus the offset through the edge's slopes: the same integers.
 
 use wide::bytemuck::cast;
 use wide::{f32x4, i32x4};
 
 use crate::fixed::{SUBPIXEL_BITS, SUBPIXEL_ONE, pixel_centre};
 use crate::fragment;
-use crate::framebuffer::{PixelRect, Tile};
-use crate::samples::{SamplePattern, sample_triangle};
+use crate::framebuffer::{PixelMut, PixelRect, Tile};
+use crate::samples::{MAX_SAMPLES, SamplePattern, sample_triangle};
 use crate::setup::TriangleSetup;
 use crate::state::DepthMode;
 
@@ -42,9 +43,9 @@ pub fn rasterize(tri: &TriangleSetup, rect: PixelRect, mut covered: impl FnMut(u
 }
 
 /// Largest extent, in sub-pixels, of a triangle's vertices on either axis for the lane
-/// path. At every pixel centre of its bounding box, widened by up to a lane group on each
-/// side, an edge value is then below `2 · S · (S + 4 px) < 2^30` in magnitude, so it fits
-/// `i32`, and `i32 → f32` rounds it exactly as `i64 → f32` does.
+/// path. At every sample point of the pixels of its bounding box, widened by up to a lane
+/// group on each side, an edge value is then below `2 · S · (S + 5 px) < 2^30` in magnitude,
+/// so it fits `i32`, and `i32 → f32` rounds it exactly as `i64 → f32` does.
 const MAX_EXTENT_X8: i32 = 64 << SUBPIXEL_BITS;
 
 /// Triangles that touch at most this many pixels of a tile on each side are tested pixel by
@@ -52,35 +53,40 @@ const MAX_EXTENT_X8: i32 = 64 << SUBPIXEL_BITS;
 /// bench: −40% for 2-pixel triangles).
 const MAX_SCALAR_SIDE: u32 = 2;
 
-/// Pixels per lane group: the width of the baseline x86-64 vector unit (SSE2), and about
+/// Samples per lane group: the width of the baseline x86-64 vector unit (SSE2), and about
 /// the width of a small triangle.
 const LANES: usize = 4;
 
-/// Pixel offsets of the lanes of a group.
-const LANE_OFFSETS: [i32; LANES] = [0, 1, 2, 3];
+/// The sign bits of a lane group with every lane set.
+const ALL_LANES: u32 = (1 << LANES) - 1;
 
-/// Calls `covered(plane, x, y, e)` for every sample of `tile` that `tri` covers, plane by
-/// plane, with the sample's edge values `e`.
+/// Lane groups per pixel at most: [`MAX_SAMPLES`] samples, [`LANES`] at a time.
+const MAX_GROUPS_PER_PIXEL: usize = MAX_SAMPLES / LANES;
+
+/// Calls `covered((x, y), e, sample)` for every sample of `tile` that `tri` covers, sample
+/// by sample, with the sample's edge values `e`.
 #[inline]
 pub fn rasterize_samples(
     tri: &TriangleSetup,
     pattern: SamplePattern,
     tile: &mut Tile<'_>,
-    mut covered: impl FnMut(&mut Tile<'_>, u32, u32, [i64; 3]),
+    mut covered: impl FnMut((u32, u32), [i64; 3], PixelMut<'_>),
 ) {
     if tile.samples == 1 {
-        return rasterize(tri, tile.rect, |x, y, e| covered(tile, x, y, e));
+        return rasterize(tri, tile.rect, |x, y, e| covered((x, y), e, tile.sample_mut(x, y, 0)));
     }
     for (s, offset) in pattern.offsets().enumerate() {
         if let Some(at_sample) = sample_triangle(tri, offset) {
-            let mut plane = tile.plane(s);
-            rasterize(&at_sample, plane.rect, |x, y, e| covered(&mut plane, x, y, e));
+            rasterize(&at_sample, tile.rect, |x, y, e| covered((x, y), e, tile.sample_mut(x, y, s)));
         }
     }
 }
 
-/// [`resolve_visibility`] for every sample of `tile`, plane by plane.
-#[inline]
+/// Rasterization fused with the visibility pass: for every sample of `tile` that `tri`
+/// covers and whose depth passes `depth_mode`, stores `id` (and the depth, if written). The
+/// same result as [`rasterize_samples`] feeding [`fragment::resolve_visibility`], which it
+/// does itself for triangles too large for `i32` lanes and too small to fill them; the others
+/// go four samples at a time ([`resolve_lanes`]).
 pub fn resolve_sample_visibility(
     tri: &TriangleSetup,
     id: u32,
@@ -88,72 +94,118 @@ pub fn resolve_sample_visibility(
     pattern: SamplePattern,
     tile: &mut Tile<'_>,
 ) {
-    if tile.samples == 1 {
-        return resolve_visibility(tri, id, depth_mode, tile);
-    }
-    for (s, offset) in pattern.offsets().enumerate() {
-        if let Some(at_sample) = sample_triangle(tri, offset) {
-            resolve_visibility(&at_sample, id, depth_mode, &mut tile.plane(s));
-        }
-    }
-}
-
-/// Rasterization fused with the visibility pass, four pixels at a time: for every pixel
-/// centre of `tile` that `tri` covers and whose depth passes `depth_mode`, stores `id` (and
-/// the depth, if written). The same result as [`rasterize`] feeding
-/// [`fragment::resolve_visibility`] pixel by pixel, which it does itself for triangles too
-/// large for `i32` lanes and too small to fill them.
-pub fn resolve_visibility(tri: &TriangleSetup, id: u32, depth_mode: DepthMode, tile: &mut Tile<'_>) {
+    debug_assert_eq!(tile.samples, pattern.count());
     let Some(rect) = tri.bbox.intersect(tile.rect) else { return };
     let extent = |axis: usize| {
         let c = tri.vertices.map(|v| v[axis]);
         c[0].max(c[1]).max(c[2]) - c[0].min(c[1]).min(c[2])
     };
     let tiny = rect.x1 - rect.x0 <= MAX_SCALAR_SIDE && rect.y1 - rect.y0 <= MAX_SCALAR_SIDE;
-    if tiny || extent(0) > MAX_EXTENT_X8 || extent(1) > MAX_EXTENT_X8 {
-        rasterize(tri, rect, |x, y, e| fragment::resolve_visibility(tri, e, id, depth_mode, tile.pixel_mut(x, y)));
-    } else {
-        resolve_lanes(tri, rect, id, depth_mode, tile);
+    if !tiny && extent(0) <= MAX_EXTENT_X8 && extent(1) <= MAX_EXTENT_X8 {
+        match tile.samples {
+            1 => return resolve_lanes::<1>(tri, rect, id, depth_mode, pattern, tile),
+            2 => return resolve_lanes::<2>(tri, rect, id, depth_mode, pattern, tile),
+            4 => return resolve_lanes::<4>(tri, rect, id, depth_mode, pattern, tile),
+            8 => return resolve_lanes::<8>(tri, rect, id, depth_mode, pattern, tile),
+            16 => return resolve_lanes::<16>(tri, rect, id, depth_mode, pattern, tile),
+            _ => {}
+        }
     }
-}
-
-/// [`resolve_visibility`] over `rect` in `i32x4` lane groups, for a triangle small enough.
-#[inline(never)]
-fn resolve_lanes(tri: &TriangleSetup, rect: PixelRect, id: u32, depth_mode: DepthMode, tile: &mut Tile<'_>) {
-    let edges = tri.edges();
-    // Groups start at multiples of LANES from the tile's left edge, so they never leave a row.
-    let x_start = rect.x0 - (rect.x0 - tile.rect.x0) % LANES as u32;
-    let lanes = i32x4::from(LANE_OFFSETS);
-    let step_x = edges.map(|e| e.dx * SUBPIXEL_ONE);
-    let lane_step = step_x.map(|s| lanes * i32x4::splat(s as i32));
-    let group_step = step_x.map(|s| i32x4::splat(s as i32 * LANES as i32));
-    let min = edges.map(|e| i32x4::splat(e.min as i32 - 1));
-    let (x0, x1) = (i32x4::splat(rect.x0 as i32 - 1), i32x4::splat(rect.x1 as i32));
-    let (inv_area, depth) = (f32x4::splat(tri.inv_area), tri.depth.map(f32x4::splat));
-    for y in rect.y0..rect.y1 {
-        let (cx, cy) = (pixel_centre(i64::from(x_start)), pixel_centre(i64::from(y)));
-        let mut e = [0, 1, 2].map(|i| i32x4::splat(edges[i].at(cx, cy) as i32) + lane_step[i]);
-        let mut xs = lanes + i32x4::splat(x_start as i32);
-        let mut offset = tile.offset(x_start, y);
-        for _ in (x_start..rect.x1).step_by(LANES) {
-            let covered = xs.simd_gt(x0)
-                & x1.simd_gt(xs)
-                & [0, 1, 2].map(|i| e[i].simd_gt(min[i])).iter().fold(i32x4::splat(-1), |m, &c| m & c);
-            if covered.to_bitmask() != 0 {
-                let b = e.map(|e| e.round_float() * inv_area);
-                // Clamped to [0, 1] as `TriangleSetup::depth_at` does (never NaN: vertex depths
-                // and barycentrics are finite).
-                let z = (depth[0] * b[0] + depth[1] * b[1] + depth[2] * b[2]).max(f32x4::ZERO).min(f32x4::ONE);
-                write_visible(tile, offset, cast::<i32x4, f32x4>(covered), z, id, depth_mode);
-            }
-            e = [0, 1, 2].map(|i| e[i] + group_step[i]);
-            xs += i32x4::splat(LANES as i32);
-            offset += LANES;
+    if tile.samples == 1 {
+        return rasterize(tri, rect, |x, y, e| {
+            fragment::resolve_visibility(tri, e, id, depth_mode, tile.sample_mut(x, y, 0))
+        });
+    }
+    for (s, offset) in pattern.offsets().enumerate() {
+        if let Some(at_sample) = sample_triangle(tri, offset) {
+            rasterize(&at_sample, rect, |x, y, e| {
+                fragment::resolve_visibility(&at_sample, e, id, depth_mode, tile.sample_mut(x, y, s));
+            });
         }
     }
 }
 
-/// The depth test and visibility write of one lane group at `offset`, for the lanes of
+/// [`resolve_sample_visibility`] over `rect` in `i32x4` lane groups, for a triangle small
+/// enough, with `N` samples per pixel.
+///
+/// A lane group is four consecutive samples of a row of the tile (they are stored side by
+/// side): four pixels with one sample, two with two, one with four, a quarter of a pixel with
+/// sixteen. Each lane's edge values are the row's edge values at a pixel centre plus a
+/// constant — the lane's pixel step and sample offset, through the edge's slopes — so one
+/// loop serves every sample count, with every lane busy when `N > 1`.
+#[inline(never)]
+fn resolve_lanes<const N: usize>(
+    tri: &TriangleSetup,
+    rect: PixelRect,
+    id: u32,
+    depth_mode: DepthMode,
+    pattern: SamplePattern,
+    tile: &mut Tile<'_>,
+) {
+    let pixels_per_group = (LANES / N).max(1);
+    let groups_per_pixel = (N / LANES).max(1);
+    let edges = tri.edges();
+    // Lane `k` of group `j` of a pixel is sample `(j · LANES + k) mod N` of the pixel
+    // `(j · LANES + k) / N` to the right: its edge values are the pixel centre's plus these.
+    let lane = |j: usize, k: usize| ((j * LANES + k) / N, (j * LANES + k) % N);
+    let lane_x = i32x4::from([0, 1, 2, 3].map(|k| lane(0, k).0 as i32));
+    let mut lane_edge = [[i32x4::ZERO; 3]; MAX_GROUPS_PER_PIXEL];
+    for (j, lane_edge) in lane_edge.iter_mut().enumerate().take(groups_per_pixel) {
+        let lanes = [0, 1, 2, 3].map(|k| lane(j, k));
+        let pixel = i32x4::from(lanes.map(|(dx, _)| dx as i32 * SUBPIXEL_ONE as i32));
+        // The single sample sits at the centre.
+        let offset = |axis: usize| match N {
+            1 => i32x4::ZERO,
+            _ => i32x4::from(lanes.map(|(_, s)| pattern.offset(s)[axis])),
+        };
+        let (x, y) = (pixel + offset(0), offset(1));
+        *lane_edge = edges.map(|e| x * i32x4::splat(e.dx as i32) + y * i32x4::splat(e.dy as i32));
+    }
+    // Groups start at multiples of a group's pixels from the tile's left edge, so they never
+    // leave a row.
+    let x_start = rect.x0 - (rect.x0 - tile.rect.x0) % pixels_per_group as u32;
+    let group_step = edges.map(|e| i32x4::splat((e.dx * SUBPIXEL_ONE) as i32 * pixels_per_group as i32));
+    // Edge values are kept less the fill rule's minimum, so that a lane is inside all three
+    // edges iff none of them has its sign bit set.
+    let min = edges.map(|e| i32x4::splat(e.min as i32));
+    let (x0, x1) = (i32x4::splat(rect.x0 as i32), i32x4::splat(rect.x1 as i32 - 1));
+    let (inv_area, depth) = (f32x4::splat(tri.inv_area), tri.depth.map(f32x4::splat));
+    for y in rect.y0..rect.y1 {
+        let (cx, cy) = (pixel_centre(i64::from(x_start)), pixel_centre(i64::from(y)));
+        let row = edges.map(|e| i32x4::splat((e.at(cx, cy) - e.min) as i32));
+        let mut lanes = lane_edge.map(|lane| [0, 1, 2].map(|i| row[i] + lane[i]));
+        let mut xs = i32x4::splat(x_start as i32) + lane_x;
+        let mut offset = tile.offset(x_start, y) * N;
+        for _ in (x_start..rect.x1).step_by(pixels_per_group) {
+            for e in &mut lanes[..groups_per_pixel] {
+                let mut outside = e[0] | e[1] | e[2];
+                // With one pixel per group, every lane is inside the rectangle.
+                if pixels_per_group > 1 {
+                    outside |= (xs - x0) | (x1 - xs);
+                }
+                if outside.to_bitmask() != ALL_LANES {
+                    let covered = outside.simd_gt(i32x4::splat(-1));
+                    let b = [0, 1, 2].map(|i| (e[i] + min[i]).round_float() * inv_area);
+                    let z = clamp_depth(depth[0] * b[0] + depth[1] * b[1] + depth[2] * b[2]);
+                    write_visible(tile, offset, cast::<i32x4, f32x4>(covered), z, id, depth_mode);
+                }
+                *e = [0, 1, 2].map(|i| e[i] + group_step[i]);
+                offset += LANES;
+            }
+            xs += i32x4::splat(pixels_per_group as i32);
+        }
+    }
+}
+
+/// `z` clamped to [0, 1] exactly as `f32::clamp` in `TriangleSetup::depth_at` does: `z` is
+/// never NaN (vertex depths and barycentrics are finite), and `maxps`/`minps` with the bound
+/// first return `z` itself, sign of zero included, unless it lies outside.
+#[inline]
+fn clamp_depth(z: f32x4) -> f32x4 {
+    f32x4::ONE.fast_min(f32x4::ZERO.fast_max(z))
+}
+
+/// The depth test and visibility write of the lane group at `offset`, for the lanes of
 /// `covered` (all bits set in a covered lane).
 #[inline]
 fn write_visible(tile: &mut Tile<'_>, offset: usize, covered: f32x4, z: f32x4, id: u32, depth_mode: DepthMode) {
