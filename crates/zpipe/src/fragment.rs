@@ -128,7 +128,7 @@ struct Batch<V> {
 }
 
 /// Where a fragment's colour goes: the pixel's offset in the tile and the mask of its
-/// samples, or one sample's storage index and 1 (in `u32`s, so that a target is as small as a
+/// samples, or one sample's colour index and 1 (in `u32`s, so that a target is as small as a
 /// `usize`).
 type Target = (u32, u32);
 
@@ -146,8 +146,8 @@ impl<V: Varyings> Batch<V> {
 /// Where the colours of a tile's fragments go.
 struct Colors<'a> {
     color: &'a mut [Vec3],
-    /// Samples per pixel when targets are pixels; 0 when they are single samples.
-    samples: usize,
+    /// Colours per sample plane when targets are pixels; 0 when they are single samples.
+    plane: usize,
     /// The mask of all samples of a pixel (0 when targets are samples): a pixel whose samples
     /// all get one colour is stored once and marked uniform.
     all: u32,
@@ -157,7 +157,7 @@ struct Colors<'a> {
 impl Colors<'_> {
     /// Colours that go to single samples.
     fn single(color: &mut [Vec3]) -> Colors<'_> {
-        Colors { color, samples: 0, all: 0, uniform: &mut [] }
+        Colors { color, plane: 0, all: 0, uniform: &mut [] }
     }
 
     /// Writes `c` to the samples in `mask` of the pixel at `offset` (or to the sample at
@@ -165,19 +165,18 @@ impl Colors<'_> {
     #[inline(always)]
     fn write(&mut self, (offset, mask): Target, c: Vec3) {
         let offset = offset as usize;
-        if self.samples == 0 {
+        if self.plane == 0 {
             self.color[offset] = c;
             return;
         }
-        let first = offset * self.samples;
         if mask == self.all {
-            (self.color[first], self.uniform[offset]) = (c, true);
+            (self.color[offset], self.uniform[offset]) = (c, true);
             return;
         }
         self.uniform[offset] = false;
         let mut mask = mask;
         while mask != 0 {
-            self.color[first + mask.trailing_zeros() as usize] = c;
+            self.color[mask.trailing_zeros() as usize * self.plane + offset] = c;
             mask &= mask - 1;
         }
     }
@@ -232,16 +231,18 @@ where
     /// Sample `s` of every pixel, shaded at its own position `offset` from the centre.
     fn samples(&mut self, tile: &mut Tile<'_>, s: usize, offset: [i64; 2], background: Option<Vec3>) {
         let (rect, size, samples) = (tile.rect, tile.size as usize, tile.samples);
+        let plane = s * tile.plane_len();
         let mut colors = Colors::single(tile.color);
         for y in rect.y0..rect.y1 {
             let row = (y - rect.y0) as usize * size;
             for x in rect.x0..rect.x1 {
-                let i = (row + (x - rect.x0) as usize) * samples + s;
-                match tile.visibility[i] {
-                    NO_TRIANGLE => background.into_iter().for_each(|b| colors.color[i] = b),
+                let pixel = row + (x - rect.x0) as usize;
+                let c = plane + pixel;
+                match tile.visibility[pixel * samples + s] {
+                    NO_TRIANGLE => background.into_iter().for_each(|b| colors.color[c] = b),
                     id => {
                         let at = [pixel_centre(i64::from(x)) + offset[0], pixel_centre(i64::from(y)) + offset[1]];
-                        self.push(id, at, (x, y), (i as u32, 1), &mut colors);
+                        self.push(id, at, (x, y), (c as u32, 1), &mut colors);
                     }
                 }
             }
@@ -255,7 +256,8 @@ where
         debug_assert_eq!(tile.samples, N);
         let (rect, size) = (tile.rect, tile.size as usize);
         let all = (1u32 << N) - 1;
-        let mut colors = Colors { color: tile.color, samples: N, all, uniform: tile.uniform };
+        let plane = tile.plane_len();
+        let mut colors = Colors { color: tile.color, plane, all, uniform: tile.uniform };
         let visibility = &*tile.visibility;
         let width = (rect.x1 - rect.x0) as usize;
         for y in rect.y0..rect.y1 {

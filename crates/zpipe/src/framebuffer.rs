@@ -8,13 +8,15 @@
 //! writes the pixels of empty tiles.
 //!
 //! With several samples per pixel (multisampling), every pixel has a colour, depth and
-//! visibility per sample, stored side by side: sample `s` of the pixel at offset `i` in its
-//! tile is at `i · samples + s`. So a row of samples is as contiguous as a row of pixels,
-//! and the rasterizer's vector lanes can be samples ([`crate::raster`]).
-//! A pixel's colour is the mean of its samples' ([`crate::resolve`]). Most pixels show one
-//! triangle in all their samples, so their samples have one colour: such a pixel is marked
-//! *uniform* and only its first sample holds the colour ("colour compression", as GPUs do),
-//! which saves writing and reading the others. Every reader goes through the mark.
+//! visibility per sample. Depth and visibility are stored side by side: sample `s` of the
+//! pixel at offset `i` in its tile is at `i · samples + s`, so a row of samples is as
+//! contiguous as a row of pixels and the rasterizer's vector lanes can be samples
+//! ([`crate::raster`]). Colour is stored plane by plane, sample `s` at `s · size² + i`: a
+//! pixel's colour is the mean of its samples' ([`crate::resolve`]), and most pixels show one
+//! triangle in all their samples, so their samples have one colour. Such a pixel is marked
+//! *uniform* and only its first plane holds the colour ("colour compression", as GPUs do),
+//! which keeps the colour that is written and read as dense as with one sample. Every reader
+//! goes through the mark.
 //!
 //! Each tile of `tile_size × tile_size` pixels is one contiguous block of every buffer, so
 //! the raster stage hands every worker thread a disjoint `&mut` tile ([`Framebuffer::tiles_mut`])
@@ -87,9 +89,8 @@ pub struct Framebuffer {
 pub enum TileColors<'a> {
     /// Every pixel has this colour (a pending clear).
     Uniform(Vec3),
-    /// `size²` pixels' colours, row-major inside the tile, each pixel's samples side by side,
-    /// and per pixel whether all its samples have the first one's colour (with one sample,
-    /// unused).
+    /// `size²` colours per sample, row-major inside the tile, plane after plane, and per
+    /// pixel whether all its samples have the first plane's colour (with one sample, unused).
     Stored(&'a [Vec3], &'a [bool]),
 }
 
@@ -115,23 +116,24 @@ pub struct Tile<'a> {
     pub size: u32,
     /// Samples per pixel.
     pub samples: usize,
-    /// Colour of `size × size` pixels, row-major inside the tile, each pixel's samples side
-    /// by side.
+    /// Colour, `size × size` per sample, row-major inside the tile, plane after plane.
     pub color: &'a mut [Vec3],
-    /// Depth, laid out as the colour.
+    /// Depth of `size × size` pixels, row-major inside the tile, each pixel's samples side by
+    /// side.
     pub depth: &'a mut [f32],
-    /// Visibility, laid out as the colour.
+    /// Visibility, laid out as the depth.
     pub visibility: &'a mut [u32],
-    /// Per pixel (with several samples), whether its samples all have the colour of the
-    /// first one, the others being stale; with one sample, one unused mark.
+    /// Per pixel (with several samples), whether its samples all have the colour in the
+    /// first plane, the other planes being stale; with one sample, one unused mark.
     pub uniform: &'a mut [bool],
     /// A clear that the pixels do not show yet.
     pending: &'a mut Option<Clear>,
 }
 
 impl Tile<'_> {
-    /// The index in the tile of image pixel `(x, y)`, which must lie in [`Tile::rect`]; its
-    /// samples are stored from `offset · samples` on.
+    /// The index in the tile of image pixel `(x, y)`, which must lie in [`Tile::rect`]: its
+    /// depths and visibilities are stored from `offset · samples` on, its colours at
+    /// `offset` in each plane.
     #[inline]
     #[must_use]
     pub fn offset(&self, x: u32, y: u32) -> usize {
@@ -144,18 +146,25 @@ impl Tile<'_> {
     #[inline]
     pub fn sample_mut(&mut self, x: u32, y: u32, s: usize) -> PixelMut<'_> {
         debug_assert!(s < self.samples);
-        let i = self.offset(x, y) * self.samples + s;
-        PixelMut { color: &mut self.color[i], depth: &mut self.depth[i], visibility: &mut self.visibility[i] }
+        let pixel = self.offset(x, y);
+        let (c, i) = (s * self.plane_len() + pixel, pixel * self.samples + s);
+        PixelMut { color: &mut self.color[c], depth: &mut self.depth[i], visibility: &mut self.visibility[i] }
+    }
+
+    /// Colours per sample plane: the distance between a pixel's sample colours.
+    #[inline]
+    #[must_use]
+    pub fn plane_len(&self) -> usize {
+        (self.size * self.size) as usize
     }
 
     /// Writes the colour of every uniform pixel into all its samples and drops the marks, so
-    /// that every sample holds its own colour.
+    /// that each plane holds its samples' colours.
     pub fn expand(&mut self) {
-        let samples = self.samples;
+        let plane = self.plane_len();
         for (pixel, uniform) in self.uniform.iter_mut().enumerate().filter(|(_, u)| **u) {
-            let first = pixel * samples;
-            let color = self.color[first];
-            self.color[first + 1..first + samples].fill(color);
+            let color = self.color[pixel];
+            (1..self.samples).for_each(|s| self.color[s * plane + pixel] = color);
             *uniform = false;
         }
     }
@@ -339,10 +348,9 @@ impl Framebuffer {
         mean((0..self.samples()).map(|s| self.sample_color(x, y, s)))
     }
 
-    /// Whether every sample of pixel `(x, y)` has the colour of its first one.
+    /// Whether every sample of pixel `(x, y)` is stored in the first plane.
     fn is_uniform(&self, x: u32, y: u32) -> bool {
-        let (tile, i) = self.offset(x, y, 0);
-        let pixel = (i - tile * self.tile_len()) / self.samples();
+        let (tile, pixel) = self.pixel_index(x, y);
         self.samples() > 1 && self.pending[tile].is_none() && self.uniform[tile * self.marks_per_tile() + pixel]
     }
 
@@ -357,7 +365,8 @@ impl Framebuffer {
     /// If the pixel is outside the image or the sample does not exist.
     #[must_use]
     pub fn sample_color(&self, x: u32, y: u32, s: usize) -> Vec3 {
-        let (tile, i) = self.offset(x, y, if self.is_uniform(x, y) { 0 } else { s });
+        let s = if self.is_uniform(x, y) { 0 } else { s };
+        let (tile, i) = self.color_index(x, y, s);
         self.pending[tile].map_or(self.color[i], |clear| clear.color)
     }
 
@@ -376,26 +385,39 @@ impl Framebuffer {
     /// If the pixel is outside the image or the sample does not exist.
     #[must_use]
     pub fn sample_depth(&self, x: u32, y: u32, s: usize) -> f32 {
-        let (tile, i) = self.offset(x, y, s);
+        let (tile, i) = self.sample_index(x, y, s);
         self.pending[tile].map_or(self.depth[i], |clear| clear.depth)
     }
 
     /// Sample `s` of pixel `(x, y)` for writing (the reference rasterizer's access), in a
     /// tile without a pending clear, that is expanded if its colours are written.
     pub(crate) fn sample_mut(&mut self, x: u32, y: u32, s: usize) -> PixelMut<'_> {
-        let (tile, i) = self.offset(x, y, s);
+        let ((tile, i), (_, c)) = (self.sample_index(x, y, s), self.color_index(x, y, s));
         debug_assert!(self.pending[tile].is_none(), "drawing into a tile with a pending clear");
-        PixelMut { color: &mut self.color[i], depth: &mut self.depth[i], visibility: &mut self.visibility[i] }
+        PixelMut { color: &mut self.color[c], depth: &mut self.depth[i], visibility: &mut self.visibility[i] }
     }
 
-    /// The tile that holds sample `s` of pixel `(x, y)`, and the sample's storage index.
-    fn offset(&self, x: u32, y: u32, s: usize) -> (usize, usize) {
+    /// The tile that holds pixel `(x, y)`, and the pixel's index inside it.
+    fn pixel_index(&self, x: u32, y: u32) -> (usize, usize) {
         assert!(x < self.width && y < self.height, "pixel ({x}, {y}) outside {}×{}", self.width, self.height);
-        assert!(s < self.samples(), "sample {s} of {}", self.samples());
         let size = self.tile_size;
         let tile = (y / size * self.tiles_x + x / size) as usize;
-        let pixel = ((y % size) * size + x % size) as usize;
+        (tile, ((y % size) * size + x % size) as usize)
+    }
+
+    /// The tile that holds sample `s` of pixel `(x, y)`, and the index of its depth and
+    /// visibility.
+    fn sample_index(&self, x: u32, y: u32, s: usize) -> (usize, usize) {
+        assert!(s < self.samples(), "sample {s} of {}", self.samples());
+        let (tile, pixel) = self.pixel_index(x, y);
         (tile, tile * self.tile_len() + pixel * self.samples() + s)
+    }
+
+    /// The tile that holds sample `s` of pixel `(x, y)`, and the index of its colour.
+    fn color_index(&self, x: u32, y: u32, s: usize) -> (usize, usize) {
+        assert!(s < self.samples(), "sample {s} of {}", self.samples());
+        let (tile, pixel) = self.pixel_index(x, y);
+        (tile, tile * self.tile_len() + s * (self.tile_size * self.tile_size) as usize + pixel)
     }
 }
 

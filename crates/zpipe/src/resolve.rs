@@ -79,7 +79,7 @@ pub fn mean(mut samples: impl ExactSizeIterator<Item = Vec3> + Clone) -> Vec3 {
 pub fn to_rgb8(framebuffer: &Framebuffer, encoding: Encoding, out: &mut Vec<u8>) {
     let (width, height) = (framebuffer.width() as usize, framebuffer.height() as usize);
     let (size, tiles_x) = (framebuffer.tile_size() as usize, framebuffer.tiles_x() as usize);
-    let samples = framebuffer.samples();
+    let (samples, plane) = (framebuffer.samples(), size * size);
     out.resize(width * height * 3, 0);
     out.par_chunks_mut(width * 3 * size).enumerate().for_each(|(band, rows)| {
         for tile in band * tiles_x..(band + 1) * tiles_x {
@@ -102,11 +102,10 @@ pub fn to_rgb8(framebuffer: &Framebuffer, encoding: Encoding, out: &mut Vec<u8>)
                     for (ty, r) in dst_rows.enumerate() {
                         for (tx, px) in rows[r].chunks_exact_mut(3).enumerate() {
                             let pixel = ty * size + tx;
-                            let first = pixel * samples;
                             let c = if uniform[pixel] {
-                                colors[first]
+                                colors[pixel]
                             } else {
-                                mean(colors[first..first + samples].iter().copied())
+                                mean((0..samples).map(|s| colors[s * plane + pixel]))
                             };
                             px.copy_from_slice(&encode(c, encoding));
                         }
