@@ -186,6 +186,12 @@ pub struct SceneArgs {
     #[arg(long, value_parser = names(CullMode::NAMES))]
     pub cull: Option<String>,
 
+    /// Draw the edges of every visible triangle over the shaded image, in the scene's
+    /// [render].wireframe_color (default white); hidden edges stay hidden (turns on the
+    /// scene's [render].wireframe).
+    #[arg(long)]
+    pub wireframe: bool,
+
     /// Refuse a job whose estimated memory (framebuffers, meshes, pipeline buffers, frames
     /// held) is above this, instead of running out of memory part-way: "4GiB", "512MiB", "2e9".
     #[arg(long, default_value = DEFAULT_MEMORY_LIMIT, value_parser = memory_size)]

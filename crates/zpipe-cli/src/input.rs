@@ -153,6 +153,7 @@ fn apply_overrides(scene: &mut Scene, args: &SceneArgs) {
     render.visibility = pick(&args.visibility, Visibility::from_name, render.visibility);
     render.cull = pick(&args.cull, CullMode::from_name, render.cull);
     render.antialias = pick(&args.antialias, Antialias::from_name, render.antialias);
+    render.wireframe |= args.wireframe;
 }
 
 /// The value a flag names, or `current` without the flag (clap has checked the name).

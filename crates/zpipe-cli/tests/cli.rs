@@ -148,6 +148,38 @@ fn flags_override_the_scene() {
     assert_eq!((report["width"].as_u64(), report["height"].as_u64()), (Some(20), Some(40)));
 }
 
+/// `--wireframe` turns on the scene's overlay, for `render` and `animate` alike, in the
+/// scene's line colour; over the wireframe shader it is refused.
+#[test]
+fn the_wireframe_flag_turns_the_overlay_on() {
+    let sandbox = Sandbox::new();
+    let colour = "[render]\nwireframe_color = [1, 0, 0]";
+    let plain = sandbox.write("plain.toml", &scene_with(&format!("[image]\nwidth = 64\nheight = 48\n{colour}")));
+    let overlay = sandbox
+        .write("overlay.toml", &scene_with(&format!("[image]\nwidth = 64\nheight = 48\n{colour}\nwireframe = true")));
+    let render = |args: &[&str], out: &str| {
+        let out_path = sandbox.path(out);
+        let mut all = args.to_vec();
+        all.extend_from_slice(&["-o", out_path.to_str().unwrap()]);
+        let output = sandbox.run(&all);
+        assert!(output.status.success(), "{all:?}: {}", String::from_utf8_lossy(&output.stderr));
+        std::fs::read(out_path).unwrap()
+    };
+    let flagged = render(&["render", plain.to_str().unwrap(), "--wireframe"], "flag.png");
+    assert_eq!(flagged, render(&["render", overlay.to_str().unwrap()], "key.png"));
+    assert_ne!(flagged, render(&["render", plain.to_str().unwrap()], "plain.png"), "the overlay draws lines");
+    let animate = |scene: &PathBuf, flag: &[&str], out: &str| {
+        let mut args = vec!["animate", scene.to_str().unwrap(), "--frames", "2"];
+        args.extend_from_slice(flag);
+        render(&args, out)
+    };
+    assert_eq!(animate(&plain, &["--wireframe"], "flag.gif"), animate(&overlay, &[], "key.gif"));
+    assert_eq!(
+        runtime_error(&sandbox, &["builtin:cube", "--shader", "wireframe", "--wireframe"]),
+        "the wireframe overlay draws on a shaded surface, and shader \"wireframe\" draws only edges"
+    );
+}
+
 #[test]
 fn degenerate_triangles_are_skipped_silently() {
     let sandbox = Sandbox::new();

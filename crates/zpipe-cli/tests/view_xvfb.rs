@@ -3,7 +3,8 @@
 //! - the S screenshot has exactly the pixels `zpipe render` gives for the P scene file,
 //! - the window, as the X server holds it (xwd), shows those pixels under the status line,
 //! - the inputs did what they should (A/D turn the model 10° a press, the wheel zooms, a
-//!   drag orbits, the mode keys switch modes, M turns on MSAA, a resize resizes the render).
+//!   drag orbits, the mode keys switch modes, M turns on MSAA, W the wireframe overlay, a
+//!   resize resizes the render).
 //!
 //! Needs `Xvfb`, `xdotool` and `xwd` (Debian: xvfb, xdotool, x11-apps). Without them the
 //! test prints a note and passes, unless `ZPIPE_REQUIRE_XVFB=1` (set by `.ci/run`), when it
@@ -94,8 +95,8 @@ fn the_viewer_shows_and_saves_what_render_draws() {
     xdotool(d, &["windowsize", &window, "200", "150"]);
     poll(PATIENCE, "the window to take its new size", || display.window_size(&window) == (200, 150));
     // And the mode keys: 2 normal shader, F phong → flat, C no culling → back, V painter,
-    // M multisampling on.
-    xdotool(d, &["mousemove", "--window", &window, "100", "75", "key", "2", "f", "c", "v", "m", "s", "p"]);
+    // M multisampling on, W the wireframe overlay on.
+    xdotool(d, &["mousemove", "--window", &window, "100", "75", "key", "2", "f", "c", "v", "m", "w", "s", "p"]);
     viewer.wait_for_line("wrote", &shot, 2, PATIENCE);
     viewer.wait_for_line("wrote", &saved, 2, PATIENCE);
     let scene: toml::Table = std::fs::read_to_string(&saved).unwrap().parse().unwrap();
@@ -105,6 +106,7 @@ fn the_viewer_shows_and_saves_what_render_draws() {
         .collect();
     assert_eq!(modes, ["normal", "flat", "back", "painter"]);
     assert_eq!(scene["image"]["samples"].as_integer(), Some(4));
+    assert_eq!(scene["render"]["wireframe"].as_bool(), Some(true));
     let screenshot = read(&shot);
     assert_eq!((screenshot.0, screenshot.1), (200, 150));
     render(&saved, &rendered);

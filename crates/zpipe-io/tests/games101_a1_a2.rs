@@ -19,7 +19,7 @@ fn example(name: &str) -> PathBuf {
 #[test]
 fn every_a1_and_a2_scene_has_a_test() {
     assert_every_scene_is_tested(&format!("{EXAMPLES}/a1"), &["rotate_z", "rodrigues"]);
-    assert_every_scene_is_tested(&format!("{EXAMPLES}/a2"), &["two_triangles"]);
+    assert_every_scene_is_tested(&format!("{EXAMPLES}/a2"), &["two_triangles", "two_triangles_wireframe"]);
 }
 
 /// Renders `examples/games101/NAME.toml` and compares it with `NAME.png` there.
@@ -38,8 +38,13 @@ fn lit(image: &Image) -> Vec<(u32, u32)> {
 
 /// The A1 triangle's corners as the scene places them, in pixels (x right, y down).
 fn projected_corners(scene_name: &str) -> [(f64, f64); 3] {
+    object_corners(scene_name, 0)
+}
+
+/// The corners of the triangle of object `index` of a scene, in pixels.
+fn object_corners(scene_name: &str, index: usize) -> [(f64, f64); 3] {
     let scene = zpipe_io::load_scene(&example(&format!("{scene_name}.toml"))).unwrap();
-    let object = &scene.objects[0];
+    let object = &scene.objects[index];
     let (w, h) = (f64::from(scene.image.width), f64::from(scene.image.height));
     let mvp = scene.camera.projection(w / h) * scene.camera.view() * object.transform.matrix();
     [0, 1, 2].map(|i| {
@@ -128,4 +133,47 @@ fn a2_the_green_triangle_is_in_front_of_the_blue_one_without_black_edges() {
         }
     }
     assert!(blended > 100, "only {blended} blended pixels along the overlap's edge");
+}
+
+/// How far `p` lies inside the triangle `corners` (either winding), in pixels: the least
+/// distance to its edge lines, negative outside.
+fn inside_distance((x, y): (f64, f64), corners: [(f64, f64); 3]) -> f64 {
+    let c = corners.map(|(x, y)| DVec3::new(x, y, 0.0));
+    let winding = (c[1] - c[0]).cross(c[2] - c[0]).z.signum();
+    let p = DVec3::new(x, y, 0.0);
+    (0..3)
+        .map(|k| {
+            let (a, b) = (c[k], c[(k + 1) % 3]);
+            winding * (b - a).cross(p - a).z / (b - a).length()
+        })
+        .fold(f64::INFINITY, f64::min)
+}
+
+#[test]
+fn a2_with_the_overlay_the_blue_edges_stop_under_the_green_triangle() {
+    const GREEN: [u8; 3] = [217, 238, 185];
+    const RED: [u8; 3] = [204, 26, 26];
+    let name = "a2/two_triangles_wireframe";
+    let image = check(name);
+    let [blue, green] = [0, 1].map(|object| object_corners(name, object));
+    let blue_edges = [(blue[0], blue[1]), (blue[1], blue[2]), (blue[2], blue[0])];
+    let (mut hidden, mut shown) = (0, 0);
+    for y in 0..image.height {
+        for x in 0..image.width {
+            let centre = (f64::from(x) + 0.5, f64::from(y) + 0.5);
+            let on_blue_edge = blue_edges.iter().any(|&(a, b)| distance_to_segment(centre, a, b) < 0.5);
+            let (in_green, in_blue) = (inside_distance(centre, green), inside_distance(centre, blue));
+            let pixel = &image.rgb[3 * (y * image.width + x) as usize..][..3];
+            // The 4 samples lie within half a pixel diagonal (0.71) of the centre: at more
+            // than that inside blue, all are blue's, and within the line width (1) all are lines.
+            if on_blue_edge && in_green > 1.0 {
+                assert_eq!(pixel, GREEN, "({x}, {y}): a blue edge under the green triangle shows");
+                hidden += 1;
+            } else if (0.72..0.99).contains(&in_blue) && in_green < -1.0 {
+                assert_eq!(pixel, RED, "({x}, {y}): a visible blue edge is not drawn");
+                shown += 1;
+            }
+        }
+    }
+    assert!(hidden > 100 && shown > 100, "{hidden} hidden and {shown} visible edge pixels checked");
 }

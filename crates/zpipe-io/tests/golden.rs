@@ -36,4 +36,6 @@ goldens!(
     strips_painter,
     cow_lights,
     gltf_quad,
+    cubes_wireframe_overlay,
+    cube_wireframe_overlay_painter,
 );

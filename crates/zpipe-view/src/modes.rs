@@ -22,6 +22,8 @@ pub struct Modes {
     pub cull: CullMode,
     /// Coverage samples per pixel (1: no multisampling).
     pub samples: u32,
+    /// The wireframe overlay (drawn over every shader but the wireframe one).
+    pub wireframe: bool,
 }
 
 impl Modes {
@@ -35,15 +37,23 @@ impl Modes {
             visibility: render.visibility,
             cull: render.cull,
             samples: scene.image.samples,
+            wireframe: render.wireframe,
         }
     }
 
-    /// Sets these modes in `scene`.
+    /// Sets these modes in `scene`. The wireframe shader draws only edges, so the overlay,
+    /// which draws on a shaded surface, waits until another shader is picked.
     pub fn apply_to(self, scene: &mut Scene) {
         let render = &mut scene.render;
         (render.shader, render.frequency, render.visibility, render.cull) =
             (self.shader, self.frequency, self.visibility, self.cull);
+        render.wireframe = self.overlay();
         scene.image.samples = self.samples;
+    }
+
+    /// Whether the wireframe overlay is drawn.
+    fn overlay(self) -> bool {
+        self.wireframe && self.shader != ShaderKind::Wireframe
     }
 
     /// The modes after `action`; actions that are not mode switches leave them as they are.
@@ -55,6 +65,7 @@ impl Modes {
             Action::NextVisibility => Self { visibility: next(Visibility::NAMES, self.visibility), ..self },
             Action::NextCull => Self { cull: next(CullMode::NAMES, self.cull), ..self },
             Action::ToggleMsaa => Self { samples: if self.samples > 1 { 1 } else { MSAA_SAMPLES }, ..self },
+            Action::ToggleWireframe => Self { wireframe: !self.wireframe, ..self },
             _ => self,
         }
     }
@@ -64,7 +75,8 @@ impl Modes {
     pub fn describe(self) -> String {
         let msaa = if self.samples > 1 { format!("{}x", self.samples) } else { "off".into() };
         let (shader, frequency, visibility) = (self.shader.name(), self.frequency.name(), self.visibility.name());
-        format!("{shader} {frequency} {visibility} cull:{} msaa:{msaa}", self.cull.name())
+        let wire = if self.overlay() { " +wire" } else { "" };
+        format!("{shader}{wire} {frequency} {visibility} cull:{} msaa:{msaa}", self.cull.name())
     }
 }
 
@@ -81,6 +93,8 @@ pub enum Action {
     NextCull,
     /// Multisampling off (1 sample) or on ([`MSAA_SAMPLES`]).
     ToggleMsaa,
+    /// The wireframe overlay on or off.
+    ToggleWireframe,
     /// Turn the model counter-clockwise about the vertical axis (seen from above).
     SpinLeft,
     /// Turn the model clockwise about the vertical axis.
@@ -110,6 +124,7 @@ pub fn action(key: Key) -> Option<Action> {
         Key::V => Action::NextVisibility,
         Key::C => Action::NextCull,
         Key::M => Action::ToggleMsaa,
+        Key::W => Action::ToggleWireframe,
         Key::A => Action::SpinLeft,
         Key::D => Action::SpinRight,
         Key::R => Action::Reset,
@@ -126,7 +141,7 @@ pub fn help() -> String {
     let shaders: Vec<String> =
         ShaderKind::NAMES.iter().enumerate().map(|(i, (name, _))| format!("{} {name}", i + 1)).collect();
     format!(
-        "keys: {}, F frequency, V visibility, C culling, M MSAA, A/D turn model, R reset, S screenshot, P save scene, \
+        "keys: {}, F frequency, V visibility, C culling, M MSAA, W wireframe overlay, A/D turn model, R reset, S screenshot, P save scene, \
          Q/Esc quit; mouse: left drag orbit, right drag pan, wheel zoom",
         shaders.join(", ")
     )
@@ -169,6 +184,22 @@ mod tests {
         let msaa = modes.after(action(Key::M).expect("M is bound"));
         assert_eq!((msaa.samples, msaa.after(Action::ToggleMsaa).samples), (MSAA_SAMPLES, 1));
         assert_eq!(Modes { samples: 16, ..modes }.after(Action::ToggleMsaa).samples, 1);
+        let wire = modes.after(action(Key::W).expect("W is bound"));
+        assert!(wire.wireframe && !wire.after(Action::ToggleWireframe).wireframe);
+    }
+
+    #[test]
+    fn the_overlay_waits_while_the_wireframe_shader_is_picked() {
+        let mut scene = Scene::new(Vec::new());
+        let modes = Modes { wireframe: true, ..Modes::of(&scene) };
+        modes.apply_to(&mut scene);
+        assert!(scene.render.wireframe);
+        assert!(modes.describe().starts_with("blinn-phong +wire "), "{}", modes.describe());
+        let bare = modes.after(Action::Shader(ShaderKind::Wireframe));
+        bare.apply_to(&mut scene);
+        assert!(!scene.render.wireframe, "the renderer refuses the overlay over the wireframe shader");
+        assert!(bare.describe().starts_with("wireframe phong "), "{}", bare.describe());
+        assert!(bare.after(Action::Shader(ShaderKind::Unlit)).wireframe, "and draws it again after");
     }
 
     #[test]
@@ -194,11 +225,12 @@ mod tests {
             visibility: Visibility::Painter,
             cull: CullMode::Back,
             samples: 8,
+            wireframe: true,
         };
         let mut scene = Scene::new(Vec::new());
         modes.apply_to(&mut scene);
         assert_eq!(Modes::of(&scene), modes);
-        assert_eq!(modes.describe(), "depth flat painter cull:back msaa:8x");
+        assert_eq!(modes.describe(), "depth +wire flat painter cull:back msaa:8x");
         assert!(Modes { samples: 1, ..modes }.describe().ends_with("msaa:off"));
     }
 }

@@ -47,6 +47,8 @@ pub fn scene_toml(scene: &Scene, meshes: &[String]) -> String {
             ("ambient_per_light", Value::Boolean(render.ambient_per_light)),
             ("output", name(render.output.name())),
             ("antialias", name(render.antialias.name())),
+            ("wireframe", Value::Boolean(render.wireframe)),
+            ("wireframe_color", vec3_f32(render.wireframe_color)),
         ]),
     );
     // The turntable too: the viewer draws its angle, so the saved file must carry it.
@@ -113,6 +115,7 @@ pub fn view_snippet(camera: &Camera, render: &RenderSettings) -> String {
             ("frequency", name(render.frequency.name())),
             ("visibility", name(render.visibility.name())),
             ("cull", name(render.cull.name())),
+            ("wireframe", Value::Boolean(render.wireframe)),
         ]),
     );
     doc.to_string()
@@ -200,9 +203,10 @@ mod tests {
         let mut state = ViewState::initial(&base, 321, 123);
         state.camera = orbit::zoom(&orbit::pan(&orbit::orbit(&state.camera, 37.0, -11.0), 5.0, 3.0, 123), 1.5);
         state.spin_degrees = -30.0;
-        state.modes = Modes { cull: CullMode::Back, samples: 4, ..state.modes };
+        state.modes = Modes { cull: CullMode::Back, samples: 4, wireframe: true, ..state.modes };
         let mut scene = state.scene(&base);
         scene.render.antialias = zpipe::Antialias::Ssaa;
+        scene.render.wireframe_color = Vec3::new(0.25, 1.0, 0.1);
         scene.animation =
             zpipe::Animation { axis: DVec3::Z, orbit: zpipe::Orbit::Camera, degrees: 12.5, frames: 7, fps: 24 };
         assert_eq!(reparse(&scene_toml(&scene, &["builtin:spot".into()])), scene);
@@ -234,7 +238,7 @@ mod tests {
         let base = zpipe_io::default_scene();
         let mut state = ViewState::initial(&base, 700, 700);
         state.camera = orbit::orbit(&state.camera, 12.0, 34.0);
-        state.modes = Modes { cull: CullMode::Front, ..state.modes };
+        state.modes = Modes { cull: CullMode::Front, wireframe: true, ..state.modes };
         let scene = state.scene(&base);
         let text = format!("{}\n[[object]]\nmesh = \"builtin:cube\"\n", view_snippet(&scene.camera, &scene.render));
         let parsed = reparse(&text);

@@ -3,8 +3,8 @@
 //!
 //! The estimate counts what grows with the image and with the meshes: the framebuffer
 //! (colour, depth, visibility), the 8-bit output, each object's vertex buffer and shaded
-//! vertices, the per-triangle set-up, bins and painter's order, and the textures with their
-//! mip chains. It is an upper bound for the pipeline's own buffers, not counting what the
+//! vertices, the per-triangle set-up, bins and painter's order (twice with the wireframe
+//! overlay, which is a second pass), and the textures with their mip chains. It is an upper bound for the pipeline's own buffers, not counting what the
 //! mesh itself takes.
 
 use std::mem::size_of;
@@ -44,9 +44,15 @@ const TEXTURED_VARYINGS: usize = size_of::<TexturedPoint>();
 const TRIANGLE_BYTES: u64 =
     (size_of::<TriangleSetup>() + size_of::<Source>() + size_of::<u32>() + 2 * size_of::<u32>()) as u64;
 
-/// The most the pipeline needs per triangle of a mesh, whatever it is drawn with: three
-/// stored vertices of the largest kind (wireframe or texture-mapping) and the triangle's
-/// set-up, bin and order entries.
+/// Bytes per triangle of the wireframe overlay's pass: three wireframe vertices, each
+/// counted as stored, and the set-up, bin and order entries.
+pub const OVERLAY_BYTES_PER_TRIANGLE: u64 =
+    3 * (size_of::<WireVertex>() as u64 + shaded_vertex_bytes(WIRE_VARYINGS)) + TRIANGLE_BYTES;
+
+/// The most one pass needs per triangle of a mesh, whatever it is drawn with: three stored
+/// vertices of the largest kind (wireframe or texture-mapping) and the triangle's set-up,
+/// bin and order entries. The wireframe overlay, a second pass, adds
+/// [`OVERLAY_BYTES_PER_TRIANGLE`] ([`MemoryEstimate::of`] counts it).
 pub const MAX_BYTES_PER_TRIANGLE: u64 = {
     let wire = size_of::<WireVertex>() as u64 + shaded_vertex_bytes(WIRE_VARYINGS);
     let textured = size_of::<TexturedVertex>() as u64 + shaded_vertex_bytes(TEXTURED_VARYINGS);
@@ -96,8 +102,9 @@ impl MemoryEstimate {
             (_, Frequency::Flat) => (size_of::<FlatVertex>(), SURFACE_VARYINGS),
             _ => (size_of::<Vertex>(), SURFACE_VARYINGS),
         };
-        let per_triangle = 3 * (vertex as u64 + shaded_vertex_bytes(varyings)) + TRIANGLE_BYTES;
-        debug_assert!(per_triangle <= MAX_BYTES_PER_TRIANGLE);
+        let overlay = if scene.render.wireframe { OVERLAY_BYTES_PER_TRIANGLE } else { 0 };
+        let per_triangle = 3 * (vertex as u64 + shaded_vertex_bytes(varyings)) + TRIANGLE_BYTES + overlay;
+        debug_assert!(per_triangle <= MAX_BYTES_PER_TRIANGLE + overlay);
         let geometry = scene.objects.iter().map(|o| o.mesh.triangles().len() as u64 * per_triangle).sum();
         let mut textures: Vec<&Arc<Texture>> =
             scene.objects.iter().flat_map(|o| [&o.maps.diffuse, &o.maps.height, &o.maps.normal]).flatten().collect();
@@ -140,7 +147,11 @@ mod tests {
         for &(_, shader) in ShaderKind::NAMES {
             for &(_, frequency) in Frequency::NAMES {
                 (scene.render.shader, scene.render.frequency) = (shader, frequency);
-                largest = largest.max(MemoryEstimate::of(&scene).geometry);
+                let one_pass = MemoryEstimate::of(&scene).geometry;
+                largest = largest.max(one_pass);
+                scene.render.wireframe = true;
+                assert_eq!(MemoryEstimate::of(&scene).geometry, one_pass + 12 * OVERLAY_BYTES_PER_TRIANGLE);
+                scene.render.wireframe = false;
             }
         }
         assert_eq!(largest, 12 * MAX_BYTES_PER_TRIANGLE, "the maximum is some shader's");

@@ -219,8 +219,10 @@ impl<V: Varyings> Pipeline<V> {
             (&set_up.triangles[i], interpolants(set_up, i))
         };
         // Shaders that may discard are shaded as their fragments arrive, so each triangle
-        // needs its interpolants first; the others only record visibility.
-        let forward = |set_up: &SetUp<V>, t: usize| S::DISCARDS.then(|| interpolants(set_up, t));
+        // needs its interpolants first; the others only record visibility. So are passes
+        // that test `EQUAL`: they draw over what is there, with no visibility of their own.
+        let forward_shading = S::DISCARDS || depth.test_equal;
+        let forward = |set_up: &SetUp<V>, t: usize| forward_shading.then(|| interpolants(set_up, t));
         let background = pass.clear.map(|c| c.color);
         let sampling = (target.sample_pattern(), pass.state.antialias);
         let pattern = sampling.0;
@@ -236,7 +238,7 @@ impl<V: Varyings> Pipeline<V> {
                         }
                         return 0;
                     }
-                    prepare_tile::<S>(&mut tile, pass.clear, pass.state.antialias);
+                    prepare_tile(&mut tile, pass.clear, pass.state.antialias, forward_shading);
                     let mut shaded = 0;
                     for (c, chunk) in chunks.iter().enumerate() {
                         let bin = chunk.bins.tile(index);
@@ -258,14 +260,15 @@ impl<V: Varyings> Pipeline<V> {
                             });
                         }
                     }
-                    if S::DISCARDS {
+                    if forward_shading {
                         return shaded;
                     }
                     fragment::shade_tile(&mut tile, triangle, shader, background, sampling)
                 })
                 .sum(),
             Rasterizer::Reference => {
-                target.tiles_mut().for_each(|mut tile| prepare_tile::<S>(&mut tile, pass.clear, pass.state.antialias));
+                let antialias = pass.state.antialias;
+                target.tiles_mut().for_each(|mut tile| prepare_tile(&mut tile, pass.clear, antialias, forward_shading));
                 let (mut shaded, image) = (0, target.rect());
                 for (c, chunk) in chunks.iter().enumerate() {
                     for (t, tri) in chunk.set_up.triangles.iter().enumerate() {
@@ -279,7 +282,7 @@ impl<V: Varyings> Pipeline<V> {
                         }
                     }
                 }
-                if S::DISCARDS {
+                if forward_shading {
                     return shaded;
                 }
                 target
@@ -334,16 +337,17 @@ fn triangle_id(chunk: usize, index: usize) -> u32 {
     ((chunk as u32) << ID_INDEX_BITS) | index as u32
 }
 
-/// A tile before its triangles: the clear, and no visibility from an earlier pass.
-fn prepare_tile<S: Shader>(tile: &mut Tile<'_>, clear: Option<Clear>, antialias: Antialias) {
+/// A tile before its triangles: the clear, and no visibility from an earlier pass; `forward`
+/// when fragments are shaded as they arrive.
+fn prepare_tile(tile: &mut Tile<'_>, clear: Option<Clear>, antialias: Antialias, forward: bool) {
     match clear {
         // Deferred shading writes every pixel's colour, so only depth needs clearing.
-        Some(clear) if S::DISCARDS => tile.clear(clear),
+        Some(clear) if forward => tile.clear(clear),
         clear => tile.clear_visibility(clear.map(|c| c.depth)),
     }
     // Only multisampled deferred shading over a clear writes every sample of every pixel;
     // otherwise samples that keep their colour, or get one of their own, need it stored.
-    if S::DISCARDS || antialias == Antialias::Ssaa || clear.is_none() {
+    if forward || antialias == Antialias::Ssaa || clear.is_none() {
         tile.expand();
     }
 }
@@ -361,12 +365,29 @@ fn fragment_op<S: Shader>(
     pixel: PixelMut<'_>,
 ) -> u64 {
     match forward {
-        Some((shader, attrs)) => u64::from(fragment::shade_forward(shader, (tri, attrs), e, xy, depth, pixel)),
+        Some((shader, attrs)) => {
+            let Some(depth) = test_equal_first(tri, e, depth, *pixel.depth) else { return 0 };
+            u64::from(fragment::shade_forward(shader, (tri, attrs), e, xy, depth, pixel))
+        }
         None => {
+            debug_assert!(!depth.test_equal, "passes that test EQUAL are shaded forward");
             fragment::resolve_visibility(tri, e, id, depth, pixel);
             0
         }
     }
+}
+
+/// The `EQUAL` test of a fragment of `tri` with edge values `e` against the `stored` depth,
+/// made before the fragment stage, whose own test knows only `LESS`: `None` if it fails,
+/// else the depth mode left for the fragment stage (`EQUAL` replaced by no test). The
+/// depth is the one the fragment stage computes, `depth_at` of the same barycentrics.
+#[inline]
+fn test_equal_first(tri: &TriangleSetup, e: [i64; 3], depth: DepthMode, stored: f32) -> Option<DepthMode> {
+    if !depth.test_equal {
+        return Some(depth);
+    }
+    let passes = depth.passes(tri.depth_at(tri.barycentrics(e)), stored);
+    passes.then_some(DepthMode { test_less: false, test_equal: false, ..depth })
 }
 
 /// Triangle processing for a triangle with a vertex outside the clip volume (or without a

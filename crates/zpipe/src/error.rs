@@ -61,6 +61,9 @@ pub enum Error {
         /// The material key of the texture, e.g. `height_map`.
         key: &'static str,
     },
+    /// The wireframe overlay over the wireframe shader, which leaves no surface to draw on.
+    #[error("the wireframe overlay draws on a shaded surface, and shader \"wireframe\" draws only edges")]
+    OverlayOnWireframe,
     /// The camera is unusable.
     #[error("camera: {0}")]
     Camera(#[from] CameraError),

@@ -185,6 +185,20 @@ pub struct PassStats {
     pub raster: Duration,
 }
 
+impl std::ops::AddAssign for PassStats {
+    /// Adds another pass's work and time: what a frame of several passes did.
+    fn add_assign(&mut self, other: Self) {
+        self.vertices += other.vertices;
+        self.triangles += other.triangles;
+        self.set_up += other.set_up;
+        self.binned += other.binned;
+        self.fragments += other.fragments;
+        self.vertex += other.vertex;
+        self.triangle += other.triangle;
+        self.raster += other.raster;
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -4,7 +4,7 @@
 //! the painter's sort); [`SceneRenderer::render`] draws one frame into a framebuffer it keeps,
 //! so frame after frame reuses every buffer.
 
-use glam::{DMat3, DMat4};
+use glam::{DMat3, DMat4, Vec3};
 use smallvec::SmallVec;
 
 use crate::camera::Camera;
@@ -16,9 +16,10 @@ use crate::scene::{Frequency, Lighting, Object, Scene, ShaderKind, Visibility};
 use crate::shader::Shader;
 use crate::shading::{
     BlinnPhong, Bump, DepthGrey, Displacement, HeightMap, NormalColor, NormalMapped, PerPixel, PerTriangle, PerVertex,
-    Spaces, Surface, TextureColor, TextureMaps, Textured, TexturedSurface, Unlit, Wireframe, wire_vertex_buffer,
+    Spaces, Surface, TextureColor, TextureMaps, Textured, TexturedSurface, Unlit, WireVertex, Wireframe,
+    wire_vertex_buffer,
 };
-use crate::state::{Clear, RasterState};
+use crate::state::{Clear, DepthMode, RasterState};
 use crate::{Error, painter};
 
 /// A scene prepared for drawing, with the framebuffer it draws into.
@@ -55,6 +56,9 @@ impl SceneRenderer {
         let image = scene.image;
         scene.animation.camera(scene.camera).validate()?;
         check_textures(scene)?;
+        if scene.render.wireframe && scene.render.shader == ShaderKind::Wireframe {
+            return Err(Error::OverlayOnWireframe);
+        }
         Ok(Self {
             framebuffer: Framebuffer::multisampled(image.width, image.height, tile_size, image.samples)?,
             clear: Clear { color: image.background, depth: 1.0 },
@@ -121,12 +125,14 @@ trait Frame: Send + Sync {
     fn draw(&mut self, target: &mut Framebuffer, clear: Clear) -> PassStats;
 }
 
-/// The objects of a scene, each with its shader and vertex buffer, and the pass state.
+/// The objects of a scene, each with its shader and vertex buffer, the pass state, and the
+/// wireframe overlay if the scene asks for it.
 struct Prepared<S: Shader> {
     objects: Vec<(S, VertexBuffer<S::Vertex>)>,
     painter_order: Option<Vec<TriangleRef>>,
     state: RasterState,
     pipeline: Pipeline<S::Varyings>,
+    overlay: Option<Overlay>,
 }
 
 impl<S: Shader + Send> Frame for Prepared<S>
@@ -138,7 +144,42 @@ where
             self.objects.iter().map(|(s, buffer)| Draw::new(s, buffer)).collect();
         let order = self.painter_order.as_deref().map_or(Order::Submission, Order::Explicit);
         let pass = Pass { draws: &draws, order, state: self.state, clear: Some(clear) };
-        self.pipeline.run(target, &pass).expect("the painter's order is built from these draws")
+        let mut stats = self.pipeline.run(target, &pass).expect("the painter's order is built from these draws");
+        if let Some(overlay) = &mut self.overlay {
+            stats += overlay.draw(target);
+        }
+        stats
+    }
+}
+
+/// The wireframe overlay: a second pass over the same triangles with the wireframe shader,
+/// testing depth `EQUAL`. The same triangles set up to the same depths bit for bit, so
+/// exactly the edges of the surface the first pass left visible are drawn, with no offset
+/// (ARCHITECTURE.md, "The wireframe overlay").
+struct Overlay {
+    objects: Vec<(Wireframe, VertexBuffer<WireVertex>)>,
+    state: RasterState,
+    pipeline: Pipeline<<Wireframe as Shader>::Varyings>,
+}
+
+impl Overlay {
+    /// The overlay of every object of `ctx`'s scene, over a pass drawn with `shaded`.
+    fn new(ctx: &Context<'_>, shaded: RasterState, rasterizer: Rasterizer) -> Self {
+        let color = ctx.scene.render.wireframe_color;
+        let objects =
+            ctx.scene.objects.iter().map(|o| (ctx.wireframe(o, color), wire_vertex_buffer(&o.mesh))).collect();
+        // Culled as the surface was: a triangle culled there left no depth to match.
+        let state = RasterState::OVERLAY.with_cull(shaded.cull).with_antialias(shaded.antialias);
+        Self { objects, state, pipeline: Pipeline::new(rasterizer) }
+    }
+
+    /// Draws the edges over `target`. Every line has one colour, so the order of the
+    /// triangles cannot matter, even where two pass the test on one sample.
+    fn draw(&mut self, target: &mut Framebuffer) -> PassStats {
+        let draws: SmallVec<[Draw<'_, Wireframe>; INLINE_DRAWS]> =
+            self.objects.iter().map(|(s, buffer)| Draw::new(s, buffer)).collect();
+        let pass = Pass { draws: &draws, order: Order::Submission, state: self.state, clear: None };
+        self.pipeline.run(target, &pass).expect("a pass in submission order")
     }
 }
 
@@ -188,6 +229,12 @@ impl<'a> Context<'a> {
         }
     }
 
+    /// The wireframe shader of an object, its lines in `color`.
+    fn wireframe(&self, object: &Object, color: Vec3) -> Wireframe {
+        let size = (self.scene.image.width, self.scene.image.height);
+        Wireframe { clip: self.spaces(object, Space::View).clip, size, color }
+    }
+
     fn blinn_phong(&self, object: &Object) -> BlinnPhong {
         let render = &self.scene.render;
         BlinnPhong {
@@ -223,10 +270,7 @@ fn prepare(ctx: &Context<'_>, rasterizer: Rasterizer) -> Result<Box<dyn Frame>, 
         }
         // Lines have no shading frequency.
         ShaderKind::Wireframe => {
-            let size = (ctx.scene.image.width, ctx.scene.image.height);
-            let wireframe =
-                |o: &Object| Wireframe { clip: ctx.spaces(o, Space::View).clip, size, color: o.material.kd };
-            build(ctx, r, |o| Ok(wire_vertex_buffer(&o.mesh)), wireframe)
+            build(ctx, r, |o| Ok(wire_vertex_buffer(&o.mesh)), |o| ctx.wireframe(o, o.material.kd))
         }
         ShaderKind::Texture => textured(ctx, lighting, r, |o| TextureColor {
             lighting: ctx.blinn_phong(o),
@@ -310,5 +354,9 @@ where
         }
     };
     let state = state.with_cull(scene.render.cull).with_antialias(scene.render.antialias);
-    Ok(Box::new(Prepared { objects, painter_order, state, pipeline: Pipeline::new(rasterizer) }))
+    let overlay = scene.render.wireframe.then(|| Overlay::new(ctx, state, rasterizer));
+    // The overlay matches the depth of the surface each sample shows, which the painter's
+    // algorithm must then write (its last fragment is the one shown, so it writes that).
+    let state = if overlay.is_some() { state.with_depth(DepthMode { write: true, ..state.depth }) } else { state };
+    Ok(Box::new(Prepared { objects, painter_order, state, pipeline: Pipeline::new(rasterizer), overlay }))
 }

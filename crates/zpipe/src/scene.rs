@@ -167,10 +167,16 @@ pub struct RenderSettings {
     pub output: Encoding,
     /// How pixels with several samples are shaded.
     pub antialias: Antialias,
+    /// Draw the edges of every visible triangle over the shaded image (the wireframe
+    /// overlay); hidden edges stay hidden.
+    pub wireframe: bool,
+    /// Linear RGB colour of the overlay's lines.
+    pub wireframe_color: Vec3,
 }
 
 impl Default for RenderSettings {
-    /// Z-buffer, per-pixel Blinn-Phong in world space, ambient 10 once, no culling, linear.
+    /// Z-buffer, per-pixel Blinn-Phong in world space, ambient 10 once, no culling, linear,
+    /// no wireframe overlay.
     fn default() -> Self {
         Self {
             visibility: Visibility::ZBuffer,
@@ -182,9 +188,15 @@ impl Default for RenderSettings {
             ambient_per_light: false,
             output: Encoding::Linear,
             antialias: Antialias::Msaa,
+            wireframe: false,
+            wireframe_color: DEFAULT_WIREFRAME_COLOR,
         }
     }
 }
+
+/// The overlay's line colour unless the scene says otherwise: white, as GAMES101 draws its
+/// wireframes, and seen on the dark surfaces of its scenes.
+pub const DEFAULT_WIREFRAME_COLOR: Vec3 = Vec3::ONE;
 
 /// One mesh placed in the scene.
 #[derive(Clone, Debug, PartialEq)]

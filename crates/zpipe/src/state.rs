@@ -30,17 +30,35 @@ impl CullMode {
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct DepthMode {
     /// Keep a fragment only when its depth is less than the stored one (`LESS`); `false`
-    /// keeps every fragment.
+    /// keeps every fragment (unless `test_equal`).
     pub test_less: bool,
+    /// Keep a fragment only when its depth equals the stored one bit for bit (`EQUAL`),
+    /// whatever `test_less` says: a second pass over the triangles of a first one draws
+    /// exactly on the surface the first left visible (the wireframe overlay). Passes with
+    /// this test are shaded forward ([`crate::draw`]).
+    pub test_equal: bool,
     /// Store the depth of every fragment that is kept.
     pub write: bool,
 }
 
 impl DepthMode {
     /// The z-buffer: test `LESS`, write depth. On equal depth the earlier fragment stays.
-    pub const LESS_WRITE: Self = Self { test_less: true, write: true };
+    pub const LESS_WRITE: Self = Self { test_less: true, test_equal: false, write: true };
     /// No depth test and no depth writes: later fragments overwrite earlier ones.
-    pub const OFF: Self = Self { test_less: false, write: false };
+    pub const OFF: Self = Self { test_less: false, test_equal: false, write: false };
+    /// No depth test, depth written: the painter's algorithm that leaves each sample the
+    /// depth of the fragment it shows, for a pass that tests `EQUAL` after it.
+    pub const ALWAYS_WRITE: Self = Self { test_less: false, test_equal: false, write: true };
+    /// Test `EQUAL`, write nothing: draw only where an earlier pass left this very surface.
+    pub const EQUAL: Self = Self { test_less: false, test_equal: true, write: false };
+
+    /// The depth test: whether a fragment at `depth` is kept over `stored` (NaN never is,
+    /// when there is a test).
+    #[inline]
+    #[must_use]
+    pub fn passes(self, depth: f32, stored: f32) -> bool {
+        if self.test_equal { depth == stored } else { !self.test_less || depth < stored }
+    }
 }
 
 /// How a pixel with several samples is shaded (with one sample both are the same).
@@ -71,11 +89,21 @@ impl RasterState {
     pub const Z_BUFFER: Self = Self { cull: CullMode::None, depth: DepthMode::LESS_WRITE, antialias: Antialias::Msaa };
     /// Visibility by drawing order (the painter's algorithm), nothing culled.
     pub const PAINTER: Self = Self { cull: CullMode::None, depth: DepthMode::OFF, antialias: Antialias::Msaa };
+    /// A pass over the triangles of an earlier one that drew where it left them visible
+    /// (the wireframe overlay): depth `EQUAL`, nothing culled. The earlier pass must write
+    /// depth; the painter's does with [`DepthMode::ALWAYS_WRITE`].
+    pub const OVERLAY: Self = Self { cull: CullMode::None, depth: DepthMode::EQUAL, antialias: Antialias::Msaa };
 
     /// The same state with another cull mode.
     #[must_use]
     pub const fn with_cull(self, cull: CullMode) -> Self {
         Self { cull, ..self }
+    }
+
+    /// The same state with another depth mode.
+    #[must_use]
+    pub const fn with_depth(self, depth: DepthMode) -> Self {
+        Self { depth, ..self }
     }
 
     /// The same state with another way of shading multisampled pixels.
@@ -97,4 +125,24 @@ pub struct Clear {
 impl Clear {
     /// Black, depth at the far plane.
     pub const BLACK: Self = Self { color: glam::Vec3::ZERO, depth: 1.0 };
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn each_depth_test_keeps_what_it_says() {
+        let cases = [(DepthMode::LESS_WRITE, [true, false, false]), (DepthMode::EQUAL, [false, true, false])];
+        for (mode, [nearer, same, farther]) in cases {
+            assert_eq!(
+                [mode.passes(0.25, 0.5), mode.passes(0.5, 0.5), mode.passes(0.75, 0.5)],
+                [nearer, same, farther]
+            );
+            assert!(!mode.passes(f32::NAN, 0.5) && !mode.passes(0.5, f32::NAN), "{mode:?}: NaN never passes");
+        }
+        assert!(DepthMode::ALWAYS_WRITE.passes(f32::NAN, 0.5) && DepthMode::OFF.passes(1.0, 0.0));
+        // Equal means the same bits: the next float down is another depth.
+        assert!(!DepthMode::EQUAL.passes(0.5f32.next_down(), 0.5));
+    }
 }

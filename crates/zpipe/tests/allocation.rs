@@ -12,9 +12,9 @@ static ALLOC: dhat::Alloc = dhat::Alloc;
 ///
 /// On one worker thread: with several, rayon's work-stealing deques grow (allocate) when a
 /// worker falls behind, which depends on the machine's load, not on zpipe; zpipe's own
-/// buffers do not depend on the thread count.
-fn allocations_in_steady_state(scene: &Scene, frames: usize) -> u64 {
-    let pool = rayon::ThreadPoolBuilder::new().num_threads(1).build().expect("a thread pool");
+/// buffers do not depend on the thread count. One pool for every scene: a pool dropped
+/// before would still be stopping its thread, which allocates, while the next one counts.
+fn allocations_in_steady_state(pool: &rayon::ThreadPool, scene: &Scene, frames: usize) -> u64 {
     pool.install(|| {
         let mut renderer = SceneRenderer::new(scene).expect("a valid scene");
         renderer.render();
@@ -34,20 +34,22 @@ fn steady_state_frames_do_not_allocate() {
     sphere.normals = NormalsMode::Face;
     let mut scene = Scene::new(vec![sphere, Object::new(Arc::new(shapes::cube()))]);
     (scene.image.width, scene.image.height) = (320, 200);
-    for samples in [1, 4] {
-        scene.image.samples = samples;
-        for_every_mode(&mut scene);
+    let pool = rayon::ThreadPoolBuilder::new().num_threads(1).build().expect("a thread pool");
+    for (samples, wireframe) in [(1, false), (4, false), (1, true), (4, true)] {
+        (scene.image.samples, scene.render.wireframe) = (samples, wireframe);
+        for_every_mode(&pool, &mut scene);
     }
 }
 
 /// Checks every frequency and visibility of `scene`.
-fn for_every_mode(scene: &mut Scene) {
+fn for_every_mode(pool: &rayon::ThreadPool, scene: &mut Scene) {
     for frequency in [Frequency::Phong, Frequency::Gouraud, Frequency::Flat] {
         for visibility in [Visibility::ZBuffer, Visibility::Painter] {
             (scene.render.frequency, scene.render.visibility) = (frequency, visibility);
-            let blocks = allocations_in_steady_state(scene, 3);
-            let samples = scene.image.samples;
-            assert_eq!(blocks, 0, "{frequency:?} {visibility:?}, {samples} samples: {blocks} allocations in 3 frames");
+            let blocks = allocations_in_steady_state(pool, scene, 3);
+            let (samples, overlay) = (scene.image.samples, scene.render.wireframe);
+            let name = format!("{frequency:?} {visibility:?}, {samples} samples, overlay {overlay}");
+            assert_eq!(blocks, 0, "{name}: {blocks} allocations in 3 frames");
         }
     }
 }

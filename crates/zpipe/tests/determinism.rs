@@ -120,6 +120,22 @@ fn scenes() -> Vec<(&'static str, Scene)> {
             }),
         ),
         (
+            "random pile seen from inside (near-clipped), 4× MSAA, wireframe overlay",
+            scene(pile.clone(), |s| {
+                s.image.samples = 4;
+                s.camera = Camera { eye: DVec3::new(0.2, 0.1, 0.4), near: 0.05, ..s.camera };
+                s.render.wireframe = true;
+            }),
+        ),
+        (
+            "sphere, painter, Gouraud, wireframe overlay",
+            scene(sphere_object(), |s| {
+                s.render.visibility = Visibility::Painter;
+                s.render.frequency = Frequency::Gouraud;
+                (s.render.wireframe, s.render.wireframe_color) = (true, Vec3::new(1.0, 0.5, 0.0));
+            }),
+        ),
+        (
             "random pile and sphere, painter, flat",
             scene(pile, |s| {
                 // Two draws, sorted together into one explicit order.

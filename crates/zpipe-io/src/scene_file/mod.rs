@@ -33,8 +33,19 @@ type Result<T> = std::result::Result<T, Error>;
 const TOP_KEYS: &[&str] = &["image", "camera", "render", "light", "object", "animation"];
 const IMAGE_KEYS: &[&str] = &["width", "height", "samples", "background"];
 const CAMERA_KEYS: &[&str] = &["eye", "target", "up", "fov_y", "near", "far"];
-const RENDER_KEYS: &[&str] =
-    &["visibility", "shader", "frequency", "cull", "lighting", "ambient", "ambient_per_light", "output", "antialias"];
+const RENDER_KEYS: &[&str] = &[
+    "visibility",
+    "shader",
+    "frequency",
+    "cull",
+    "lighting",
+    "ambient",
+    "ambient_per_light",
+    "output",
+    "antialias",
+    "wireframe",
+    "wireframe_color",
+];
 const LIGHT_KEYS: &[&str] = &["type", "position", "direction", "intensity"];
 /// The `type` of a `[[light]]`.
 const LIGHT_TYPES: &[(&str, LightType)] = &[("point", LightType::Point), ("directional", LightType::Directional)];
@@ -167,7 +178,7 @@ fn camera_problem(camera: &Camera, e: CameraError) -> String {
 }
 
 fn render(s: &Section, d: RenderSettings) -> Result<RenderSettings> {
-    Ok(RenderSettings {
+    let render = RenderSettings {
         visibility: s.read("visibility", d.visibility, |f| f.choice(Visibility::NAMES))?,
         shader: s.read("shader", d.shader, |f| f.choice(ShaderKind::NAMES))?,
         frequency: s.read("frequency", d.frequency, |f| f.choice(Frequency::NAMES))?,
@@ -177,7 +188,14 @@ fn render(s: &Section, d: RenderSettings) -> Result<RenderSettings> {
         ambient_per_light: s.read("ambient_per_light", d.ambient_per_light, Field::boolean)?,
         output: s.read("output", d.output, |f| f.choice(Encoding::NAMES))?,
         antialias: s.read("antialias", d.antialias, |f| f.choice(Antialias::NAMES))?,
-    })
+        wireframe: s.read("wireframe", d.wireframe, Field::boolean)?,
+        wireframe_color: s.read("wireframe_color", d.wireframe_color, |f| f.vec3_f32(Range::Unit))?,
+    };
+    if render.wireframe && render.shader == ShaderKind::Wireframe {
+        let problem = "the overlay draws on a shaded surface, and shader \"wireframe\" draws only edges";
+        return Err(s.cx.error(s.key_path("wireframe"), problem));
+    }
+    Ok(render)
 }
 
 /// The `[[light]]` tables, `None` without a `light` key (so the defaults stay).

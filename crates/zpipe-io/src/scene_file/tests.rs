@@ -71,6 +71,8 @@ ambient = [1, 2, 3]
 ambient_per_light = true
 output = "srgb"
 antialias = "ssaa"
+wireframe = true
+wireframe_color = [1, 0.5, 0]
 
 [[light]]
 position = [1, 2, 3]
@@ -127,6 +129,8 @@ fn a_full_file_sets_every_value() {
         ambient_per_light: true,
         output: Encoding::Srgb,
         antialias: Antialias::Ssaa,
+        wireframe: true,
+        wireframe_color: Vec3::new(1.0, 0.5, 0.0),
     };
     assert_eq!(scene.render, render);
     let lights = [
@@ -259,7 +263,7 @@ fn unknown_keys_and_tables_list_the_allowed_keys() {
         (
             "[render]\nshadows = true",
             "[render]: unknown key \"shadows\" (allowed: visibility, shader, frequency, cull, lighting, \
-             ambient, ambient_per_light, output, antialias)",
+             ambient, ambient_per_light, output, antialias, wireframe, wireframe_color)",
         ),
         ("[[light]]\ncolor = 1", "[[light]] #1: unknown key \"color\" (allowed: type, position, direction, intensity)"),
         (
@@ -297,6 +301,11 @@ fn wrong_types_say_what_was_found() {
         ("[camera]\nnear = 1979-05-27", "[camera].near: expected a number, got a date-time (1979-05-27)"),
         ("[camera]\ntarget = \"origin\"", "[camera].target: expected an array of 3 numbers, got \"origin\""),
         ("[render]\nambient_per_light = 1", "[render].ambient_per_light: expected true or false, got an integer (1)"),
+        ("[render]\nwireframe = \"yes\"", "[render].wireframe: expected true or false, got \"yes\""),
+        (
+            "[render]\nwireframe_color = \"red\"",
+            "[render].wireframe_color: expected an array of 3 numbers, got \"red\"",
+        ),
         ("[render]\ncull = 1", "[render].cull: expected one of \"none\", \"back\", \"front\", got an integer (1)"),
         (
             "[render]\nshader = \"phong\"",
@@ -376,6 +385,7 @@ fn out_of_range_values_say_the_range() {
         ("[camera]\nnear = 2\nfar = 1", "[camera].far: expected a number greater than near (2), got 1"),
         ("[camera]\nnear = 100", "[camera]: far (50) must be greater than near (100)"),
         ("[render]\nambient = [-1, 0, 0]", "[render].ambient[0]: expected a number >= 0, got -1"),
+        ("[render]\nwireframe_color = [0, 0, 2]", "[render].wireframe_color[2]: expected a number in [0, 1], got 2"),
         (
             "[[light]]\n[[light]]\nintensity = [1, 1, -0.5]",
             "[[light]] #2.intensity[2]: expected a number >= 0, got -0.5",
@@ -407,6 +417,17 @@ fn arrays_must_have_3_elements() {
             "[[object]] #1.translate: expected an array of 3 numbers, got an array of 1 element",
         ),
     ]);
+}
+
+#[test]
+fn the_wireframe_overlay_needs_a_shaded_surface() {
+    check_errors(&[(
+        "[render]\nshader = \"wireframe\"\nwireframe = true",
+        "[render].wireframe: the overlay draws on a shaded surface, and shader \"wireframe\" draws only edges",
+    )]);
+    let colour_alone = parse(&format!("[render]\nwireframe_color = [1, 1, 1]\n{CUBE}")).unwrap();
+    assert!(!colour_alone.render.wireframe, "a colour alone sets the colour, for --wireframe, and no overlay");
+    assert_eq!(colour_alone.render.wireframe_color, Vec3::ONE);
 }
 
 #[test]
