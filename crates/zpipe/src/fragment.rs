@@ -194,7 +194,7 @@ pub fn shade_tile<'t, S: Shader + 't>(
     background: Option<Vec3>,
     (pattern, antialias): (SamplePattern, Antialias),
 ) -> u64 {
-    let mut shading = Shading { triangle, shader, batch: None, recent: [None, None], newest: 0, shaded: 0 };
+    let mut shading = Shading { triangle, shader, batch: None, recent: [None; RECENT], shaded: 0 };
     let msaa = antialias == Antialias::Msaa;
     match tile.samples {
         2 if msaa => shading.pixels::<2>(tile, background),
@@ -210,16 +210,18 @@ pub fn shade_tile<'t, S: Shader + 't>(
     shading.shaded
 }
 
+/// How many looked-up triangles deferred shading keeps (a power of two).
+const RECENT: usize = 64;
+
 /// The state of deferred shading across a tile.
 struct Shading<'t, V, T, D> {
     triangle: T,
     shader: D,
     batch: Option<Batch<V>>,
-    /// The last two triangles shaded, `newest` the later. Neighbouring pixels mostly show
-    /// the same triangle, and pixels along an edge (with multisampling) the same two: each
-    /// is looked up once per run.
-    recent: [Option<Visible<'t, V>>; 2],
-    newest: usize,
+    /// Triangles shaded lately, each in slot `id mod RECENT`. Neighbouring pixels mostly show
+    /// the same triangle, pixels along an edge (with multisampling) the same two, and the
+    /// next row the same few as this one: each is looked up about once per tile.
+    recent: [Option<Visible<'t, V>>; RECENT],
     shaded: u64,
 }
 
@@ -303,18 +305,15 @@ where
     }
 
     /// The fragment of triangle `id` at sub-pixel point `at` of pixel `xy`, and its draw; the
-    /// triangle is looked up unless it is one of the last two.
+    /// triangle is looked up unless its slot of the recent ones holds it.
     #[inline(always)]
     fn fragment(&mut self, id: u32, at: [i64; 2], xy: (u32, u32)) -> (Fragment<S::Varyings>, u32) {
         let shows = |slot: &Option<Visible<'t, S::Varyings>>| slot.as_ref().is_some_and(|v| v.id == id);
-        let older = 1 - self.newest;
-        if !shows(&self.recent[self.newest]) {
-            if !shows(&self.recent[older]) {
-                self.recent[older] = Some(Visible::new(id, (self.triangle)(id)));
-            }
-            self.newest = older;
+        let slot = &mut self.recent[id as usize % RECENT];
+        if !shows(slot) {
+            *slot = Some(Visible::new(id, (self.triangle)(id)));
         }
-        let v = self.recent[self.newest].as_ref().expect("just looked up");
+        let v = slot.as_ref().expect("just looked up");
         let e = v.edges.map(|edge| edge.at(at[0], at[1]));
         (fragment_at((v.tri, &v.attrs), e, xy), v.attrs.draw)
     }
