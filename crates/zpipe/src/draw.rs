@@ -26,7 +26,7 @@ pub use crate::pass::{Draw, Order, Pass, PassStats, SharedPositions, TriangleRef
 use crate::samples::Viewport;
 use crate::setup::{Interpolants, SetUp, Source, TriangleSetup, positive_order, setup_mesh_triangle, setup_polygon};
 use crate::shader::{ClipVertex, Shader, Varyings};
-use crate::state::{Antialias, Clear, CullMode, DepthMode};
+use crate::state::{Antialias, Clear, CullMode, DepthMode, DepthTest};
 use crate::vertex::{Screen, Shaded, ShadedVertices};
 use crate::{fragment, raster, raster_ref, vertex};
 
@@ -221,7 +221,7 @@ impl<V: Varyings> Pipeline<V> {
         // Shaders that may discard are shaded as their fragments arrive, so each triangle
         // needs its interpolants first; the others only record visibility. So are passes
         // that test `EQUAL`: they draw over what is there, with no visibility of their own.
-        let forward_shading = S::DISCARDS || depth.test_equal;
+        let forward_shading = S::DISCARDS || depth.test == DepthTest::Equal;
         let forward = |set_up: &SetUp<V>, t: usize| forward_shading.then(|| interpolants(set_up, t));
         let background = pass.clear.map(|c| c.color);
         let sampling = (target.sample_pattern(), pass.state.antialias);
@@ -365,29 +365,12 @@ fn fragment_op<S: Shader>(
     pixel: PixelMut<'_>,
 ) -> u64 {
     match forward {
-        Some((shader, attrs)) => {
-            let Some(depth) = test_equal_first(tri, e, depth, *pixel.depth) else { return 0 };
-            u64::from(fragment::shade_forward(shader, (tri, attrs), e, xy, depth, pixel))
-        }
+        Some((shader, attrs)) => u64::from(fragment::shade_forward(shader, (tri, attrs), e, xy, depth, pixel)),
         None => {
-            debug_assert!(!depth.test_equal, "passes that test EQUAL are shaded forward");
             fragment::resolve_visibility(tri, e, id, depth, pixel);
             0
         }
     }
-}
-
-/// The `EQUAL` test of a fragment of `tri` with edge values `e` against the `stored` depth,
-/// made before the fragment stage, whose own test knows only `LESS`: `None` if it fails,
-/// else the depth mode left for the fragment stage (`EQUAL` replaced by no test). The
-/// depth is the one the fragment stage computes, `depth_at` of the same barycentrics.
-#[inline]
-fn test_equal_first(tri: &TriangleSetup, e: [i64; 3], depth: DepthMode, stored: f32) -> Option<DepthMode> {
-    if !depth.test_equal {
-        return Some(depth);
-    }
-    let passes = depth.passes(tri.depth_at(tri.barycentrics(e)), stored);
-    passes.then_some(DepthMode { test_less: false, test_equal: false, ..depth })
 }
 
 /// Triangle processing for a triangle with a vertex outside the clip volume (or without a

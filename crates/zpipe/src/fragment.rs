@@ -46,7 +46,7 @@ fn fragment_at<V: Varyings>((tri, attrs): Shadeable<'_, V>, e: [i64; 3], (x, y):
 /// The depth test: whether a fragment at `depth` is kept over `stored` (NaN never is).
 #[inline]
 fn passes(depth_mode: DepthMode, depth: f32, stored: f32) -> bool {
-    !depth_mode.test_less || depth < stored
+    depth_mode.passes(depth, stored)
 }
 
 /// Visibility pass: if the fragment of `tri` with edge values `e` passes the depth test,

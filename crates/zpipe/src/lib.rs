@@ -68,6 +68,6 @@ pub use resolve::Encoding;
 pub use scene::{Frequency, ImageSettings, Lighting, Object, RenderSettings, Scene, ShaderKind, Visibility};
 pub use shader::{ClipVertex, Flat, Fragment, Shader, Varyings};
 pub use shading::{DirectionalLight, Light, Material, PointLight};
-pub use state::{Antialias, Clear, CullMode, DepthMode, RasterState};
+pub use state::{Antialias, Clear, CullMode, DepthMode, DepthTest, RasterState};
 pub use texture::{Filter, Sampler, Texture, TextureError, Wrap};
 pub use transform::{Rotation, Transform};

@@ -18,7 +18,7 @@ use crate::fragment;
 use crate::framebuffer::{PixelMut, PixelRect, Tile};
 use crate::samples::{MAX_SAMPLES, SamplePattern, sample_triangle};
 use crate::setup::TriangleSetup;
-use crate::state::DepthMode;
+use crate::state::{DepthMode, DepthTest};
 
 /// Calls `covered(x, y, e)` for every pixel centre in `rect` that `tri` covers.
 #[inline]
@@ -101,7 +101,10 @@ pub fn resolve_sample_visibility(
         c[0].max(c[1]).max(c[2]) - c[0].min(c[1]).min(c[2])
     };
     let tiny = rect.x1 - rect.x0 <= MAX_SCALAR_SIDE && rect.y1 - rect.y0 <= MAX_SCALAR_SIDE;
-    if !tiny && extent(0) <= MAX_EXTENT_X8 && extent(1) <= MAX_EXTENT_X8 {
+    // `EQUAL` (only the wireframe overlay's, which is shaded forward) is rare enough to go
+    // sample by sample.
+    let lanes = depth_mode.test != DepthTest::Equal && !tiny;
+    if lanes && extent(0) <= MAX_EXTENT_X8 && extent(1) <= MAX_EXTENT_X8 {
         match tile.samples {
             1 => return resolve_lanes::<1>(tri, rect, id, depth_mode, pattern, tile),
             2 => return resolve_lanes::<2>(tri, rect, id, depth_mode, pattern, tile),
@@ -212,7 +215,8 @@ fn write_visible(tile: &mut Tile<'_>, offset: usize, covered: f32x4, z: f32x4, i
     let group = offset..offset + LANES;
     let stored = f32x4::from(<[f32; LANES]>::try_from(&tile.depth[group.clone()]).expect("a lane group"));
     // `z < stored` is false for NaN, as in the scalar test.
-    let kept = if depth_mode.test_less { covered & z.simd_lt(stored) } else { covered };
+    debug_assert_ne!(depth_mode.test, DepthTest::Equal, "EQUAL goes sample by sample");
+    let kept = if depth_mode.test == DepthTest::Less { covered & z.simd_lt(stored) } else { covered };
     if depth_mode.write {
         tile.depth[group.clone()].copy_from_slice(&kept.select(z, stored).to_array());
     }

@@ -26,38 +26,49 @@ impl CullMode {
     }
 }
 
+/// Which fragments the depth test keeps, by their depth against the stored one.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum DepthTest {
+    /// Every fragment (no test).
+    Always,
+    /// A fragment nearer than the stored depth (`LESS`).
+    Less,
+    /// A fragment exactly at the stored depth (`EQUAL`): a second pass over the triangles of
+    /// a first one draws exactly on the surface the first left visible (the wireframe
+    /// overlay). Passes with this test are shaded forward ([`crate::draw`]).
+    Equal,
+}
+
 /// How a fragment's depth meets the depth buffer.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct DepthMode {
-    /// Keep a fragment only when its depth is less than the stored one (`LESS`); `false`
-    /// keeps every fragment (unless `test_equal`).
-    pub test_less: bool,
-    /// Keep a fragment only when its depth equals the stored one bit for bit (`EQUAL`),
-    /// whatever `test_less` says: a second pass over the triangles of a first one draws
-    /// exactly on the surface the first left visible (the wireframe overlay). Passes with
-    /// this test are shaded forward ([`crate::draw`]).
-    pub test_equal: bool,
+    /// Which fragments are kept.
+    pub test: DepthTest,
     /// Store the depth of every fragment that is kept.
     pub write: bool,
 }
 
 impl DepthMode {
     /// The z-buffer: test `LESS`, write depth. On equal depth the earlier fragment stays.
-    pub const LESS_WRITE: Self = Self { test_less: true, test_equal: false, write: true };
+    pub const LESS_WRITE: Self = Self { test: DepthTest::Less, write: true };
     /// No depth test and no depth writes: later fragments overwrite earlier ones.
-    pub const OFF: Self = Self { test_less: false, test_equal: false, write: false };
+    pub const OFF: Self = Self { test: DepthTest::Always, write: false };
     /// No depth test, depth written: the painter's algorithm that leaves each sample the
     /// depth of the fragment it shows, for a pass that tests `EQUAL` after it.
-    pub const ALWAYS_WRITE: Self = Self { test_less: false, test_equal: false, write: true };
+    pub const ALWAYS_WRITE: Self = Self { test: DepthTest::Always, write: true };
     /// Test `EQUAL`, write nothing: draw only where an earlier pass left this very surface.
-    pub const EQUAL: Self = Self { test_less: false, test_equal: true, write: false };
+    pub const EQUAL: Self = Self { test: DepthTest::Equal, write: false };
 
     /// The depth test: whether a fragment at `depth` is kept over `stored` (NaN never is,
     /// when there is a test).
     #[inline]
     #[must_use]
     pub fn passes(self, depth: f32, stored: f32) -> bool {
-        if self.test_equal { depth == stored } else { !self.test_less || depth < stored }
+        match self.test {
+            DepthTest::Always => true,
+            DepthTest::Less => depth < stored,
+            DepthTest::Equal => depth == stored,
+        }
     }
 }
 
