@@ -152,6 +152,8 @@ fn resolve_lanes<const N: usize>(
     // `(j · LANES + k) / N` to the right: its edge values are the pixel centre's plus these.
     let lane = |j: usize, k: usize| ((j * LANES + k) / N, (j * LANES + k) % N);
     let lane_x = i32x4::from([0, 1, 2, 3].map(|k| lane(0, k).0 as i32));
+    let mut offsets = [[0; 2]; MAX_SAMPLES];
+    offsets.iter_mut().zip(pattern.offsets()).for_each(|(o, p)| *o = p);
     let mut lane_edge = [[i32x4::ZERO; 3]; MAX_GROUPS_PER_PIXEL];
     for (j, lane_edge) in lane_edge.iter_mut().enumerate().take(groups_per_pixel) {
         let lanes = [0, 1, 2, 3].map(|k| lane(j, k));
@@ -159,7 +161,7 @@ fn resolve_lanes<const N: usize>(
         // The single sample sits at the centre.
         let offset = |axis: usize| match N {
             1 => i32x4::ZERO,
-            _ => i32x4::from(lanes.map(|(_, s)| pattern.offset(s)[axis])),
+            _ => i32x4::from(lanes.map(|(_, s)| offsets[s][axis])),
         };
         let (x, y) = (pixel + offset(0), offset(1));
         *lane_edge = edges.map(|e| x * i32x4::splat(e.dx as i32) + y * i32x4::splat(e.dy as i32));
