@@ -12,14 +12,16 @@
 //! `y = (1 − y_ndc) · height/2`, so row 0 is the top of the image and a triangle that is
 //! counter-clockwise in window space (front-facing) has a negative signed area here.
 
-use glam::Vec4;
-
-use crate::clip::{ClipVolume, MAX_POLYGON};
-use crate::fixed::{self, GUARD_BAND_PX, first_pixel_at_or_after, last_pixel_at_or_before};
+use crate::clip::MAX_POLYGON;
+use crate::fixed::{self, first_pixel_at_or_after, last_pixel_at_or_before};
 use crate::framebuffer::PixelRect;
 use crate::samples::Viewport;
 use crate::shader::{ClipVertex, Varyings};
 use crate::state::CullMode;
+
+mod window;
+
+pub use window::{ScreenVertex, WindowVertex, to_window};
 
 /// A point in raster space, snapped to sub-pixel fixed point.
 pub type FixedPoint = [i64; 2];
@@ -239,82 +241,6 @@ impl<V> Interpolants<V> {
     }
 }
 
-/// A vertex after the perspective divide, the viewport transform and snapping.
-#[derive(Clone, Copy, Debug)]
-pub struct WindowVertex<V> {
-    /// Raster-space position in sub-pixel fixed point.
-    pub position: FixedPoint,
-    /// Window depth.
-    pub depth: f32,
-    /// `1 / w_clip`.
-    pub inv_w: f32,
-    /// The vertex's varyings.
-    pub varyings: V,
-}
-
-/// The perspective divide, viewport transform and snap of one clip-space vertex; `None` for a
-/// vertex with no meaningful window position (NaN, or `w ≤ 0` left by rounding).
-#[must_use]
-pub fn to_window<V: Varyings>(v: &ClipVertex<V>, viewport: PixelRect) -> Option<WindowVertex<V>> {
-    let (position, depth, inv_w) = project(v.position, viewport)?;
-    Some(WindowVertex { position, depth, inv_w, varyings: v.varyings })
-}
-
-/// Window position (snapped), depth and `1 / w` of a clip-space position.
-///
-/// Clipping keeps vertices inside the guard band, but only up to `f32` rounding: a vertex the
-/// clipper creates next to the eye (`w ≈ 0`, only possible for clip coordinates that no
-/// perspective matrix produces) can have an `x / w` that is pure rounding error. Its exact
-/// position is on the guard band, so that is where it is clamped; this keeps every snapped
-/// coordinate inside the fixed-point budget.
-#[inline]
-fn project(position: Vec4, viewport: PixelRect) -> Option<(FixedPoint, f32, f32)> {
-    let inv_w = 1.0 / position.w;
-    let ndc = position.truncate() * inv_w;
-    let (width, height) = (viewport.x1 as f32, viewport.y1 as f32);
-    let x = (ndc.x + 1.0) * (width * 0.5);
-    let y = (1.0 - ndc.y) * (height * 0.5);
-    let depth = ndc.z * 0.5 + 0.5;
-    if !(x.is_finite() && y.is_finite() && depth.is_finite() && inv_w > 0.0) {
-        return None;
-    }
-    let guard = |v: f32, side: f32| fixed::snap(v.clamp(-GUARD_BAND_PX, side + GUARD_BAND_PX));
-    Some(([guard(x, width), guard(y, height)], depth, inv_w))
-}
-
-/// A shaded vertex as triangle setup first sees it: projected once, however many triangles
-/// share it, with the outcode that says whether its triangles need the clipper.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct ScreenVertex {
-    /// Raster-space position in sub-pixel fixed point (meaningful when `code` is 0).
-    pub position: [i32; 2],
-    /// Window depth.
-    pub depth: f32,
-    /// `1 / w_clip` (whatever the code).
-    pub inv_w: f32,
-    /// [`ClipVolume::code`], or [`ScreenVertex::UNPROJECTED`]: a triangle whose vertices all
-    /// have code 0 is set up from these values alone.
-    pub code: u8,
-}
-
-impl ScreenVertex {
-    /// Code of a vertex inside the clip volume that still has no window position (`w = 0`).
-    pub const UNPROJECTED: u8 = 0x80;
-
-    /// The screen vertex of a clip-space position.
-    #[inline]
-    #[must_use]
-    pub fn new(position: Vec4, volume: &ClipVolume, viewport: PixelRect) -> Self {
-        let code = volume.code(position);
-        let projected = if code == 0 { project(position, viewport) } else { None };
-        match projected {
-            // Snapped coordinates are inside the budget (|X| < 2^23), so they fit i32.
-            Some((p, depth, inv_w)) => Self { position: p.map(|c| c as i32), depth, inv_w, code },
-            None => Self { position: [0; 2], depth: 0.0, inv_w: 1.0 / position.w, code: code | Self::UNPROJECTED },
-        }
-    }
-}
-
 /// The pixels of `viewport` with a sample inside the snapped bounding box of `p` (with one
 /// sample: whose centres lie inside it).
 #[inline]
@@ -457,83 +383,4 @@ fn setup_triangle(
 }
 
 #[cfg(test)]
-mod tests {
-    use super::*;
-    use crate::fixed::pixel_centre;
-
-    fn clip(x: f32, y: f32) -> ClipVertex<()> {
-        ClipVertex { position: Vec4::new(x, y, 0.0, 1.0), varyings: () }
-    }
-
-    const VIEWPORT: PixelRect = PixelRect { x0: 0, y0: 0, x1: 8, y1: 8 };
-
-    fn setup_all(polygon: &[ClipVertex<()>], cull: CullMode) -> SetUp<()> {
-        let mut out = SetUp::default();
-        setup_polygon(polygon, VIEWPORT.into(), cull, 0, &mut out);
-        out
-    }
-
-    /// The one triangle a triangle sets up into, if any, and whether it is front-facing.
-    fn setup_one(tri: [ClipVertex<()>; 3], cull: CullMode) -> Option<(TriangleSetup, bool)> {
-        let out = setup_all(&tri, cull);
-        assert!(out.len() <= 1);
-        out.triangles.first().map(|&t| (t, out.interpolants[0].front_facing))
-    }
-
-    #[test]
-    fn counter_clockwise_in_window_space_is_front_facing() {
-        let ccw = [clip(-1.0, -1.0), clip(1.0, -1.0), clip(-1.0, 1.0)];
-        assert!(setup_one(ccw, CullMode::None).unwrap().1);
-        assert!(setup_one(ccw, CullMode::Front).is_none());
-        assert!(setup_one(ccw, CullMode::Back).is_some());
-        let cw = [clip(-1.0, -1.0), clip(-1.0, 1.0), clip(1.0, -1.0)];
-        assert!(!setup_one(cw, CullMode::None).unwrap().1);
-        assert!(setup_one(cw, CullMode::Back).is_none());
-    }
-
-    #[test]
-    fn edge_functions_are_positive_inside_and_match_orient2d() {
-        let tri = [clip(-0.9, -0.8), clip(0.7, -0.2), clip(-0.1, 0.9)];
-        let (s, _) = setup_one(tri, CullMode::None).unwrap();
-        for (i, e) in s.edges().iter().enumerate() {
-            let (a, b) = (s.vertex((i + 1) % 3), s.vertex((i + 2) % 3));
-            assert!(e.at(s.vertex(i)[0], s.vertex(i)[1]) > 0);
-            for p in [[0, 0], [1000, -77], [pixel_centre(3), pixel_centre(5)]] {
-                assert_eq!(e.at(p[0], p[1]), orient2d(a, b, p));
-            }
-        }
-    }
-
-    #[test]
-    fn barycentrics_reproduce_the_vertices() {
-        let tri = [clip(-0.9, -0.8), clip(0.7, -0.2), clip(-0.1, 0.9)];
-        let (s, _) = setup_one(tri, CullMode::None).unwrap();
-        for i in 0..3 {
-            let v = s.vertex(i);
-            let b = s.barycentrics(s.edges().map(|e| e.at(v[0], v[1])));
-            for (j, bj) in b.iter().enumerate() {
-                assert!((bj - f32::from(u8::from(i == j))).abs() < 1e-6, "{b:?}");
-            }
-        }
-    }
-
-    #[test]
-    fn degenerate_and_empty_triangles_are_dropped() {
-        let line = [clip(-1.0, -1.0), clip(0.0, 0.0), clip(1.0, 1.0)];
-        assert!(setup_one(line, CullMode::None).is_none());
-        // A sliver between two rows of pixel centres covers nothing.
-        let sliver = [clip(-0.9, 0.01), clip(0.9, 0.01), clip(0.0, 0.1)];
-        assert!(setup_one(sliver, CullMode::None).is_none());
-    }
-
-    #[test]
-    fn a_fan_piece_flipped_by_snapping_is_dropped_and_the_polygon_keeps_one_facing() {
-        // A counter-clockwise quad whose last vertex lies just right of the diagonal v0–v2:
-        // the piece (v0, v2, v3) winds the wrong way.
-        let quad = [clip(-1.0, -1.0), clip(1.0, -1.0), clip(1.0, 1.0), clip(0.5, 0.49)];
-        let out = setup_all(&quad, CullMode::None);
-        assert_eq!(out.len(), 1);
-        assert!(out.interpolants[0].front_facing);
-        assert!(setup_all(&quad, CullMode::Front).is_empty(), "the whole polygon is culled as front-facing");
-    }
-}
+mod tests;
