@@ -17,7 +17,7 @@ use crate::fixed::{SUBPIXEL_BITS, SUBPIXEL_ONE, pixel_centre};
 use crate::fragment;
 use crate::framebuffer::{PixelMut, PixelRect, Tile};
 use crate::samples::{MAX_SAMPLES, SamplePattern, sample_triangle};
-use crate::setup::TriangleSetup;
+use crate::setup::{Edge, TriangleSetup};
 use crate::state::{DepthMode, DepthTest};
 
 /// Calls `covered(x, y, e)` for every pixel centre in `rect` that `tri` covers.
@@ -59,6 +59,9 @@ const LANES: usize = 4;
 
 /// The sign bits of a lane group with every lane set.
 const ALL_LANES: u32 = (1 << LANES) - 1;
+
+/// The lanes of a group, in order.
+const LANE_INDEX: [usize; LANES] = [0, 1, 2, 3];
 
 /// Lane groups per pixel at most: [`MAX_SAMPLES`] samples, [`LANES`] at a time.
 const MAX_GROUPS_PER_PIXEL: usize = MAX_SAMPLES / LANES;
@@ -145,27 +148,9 @@ fn resolve_lanes<const N: usize>(
     pattern: SamplePattern,
     tile: &mut Tile<'_>,
 ) {
-    let pixels_per_group = (LANES / N).max(1);
-    let groups_per_pixel = (N / LANES).max(1);
+    let (pixels_per_group, groups_per_pixel) = ((LANES / N).max(1), (N / LANES).max(1));
     let edges = tri.edges();
-    // Lane `k` of group `j` of a pixel is sample `(j · LANES + k) mod N` of the pixel
-    // `(j · LANES + k) / N` to the right: its edge values are the pixel centre's plus these.
-    let lane = |j: usize, k: usize| ((j * LANES + k) / N, (j * LANES + k) % N);
-    let lane_x = i32x4::from([0, 1, 2, 3].map(|k| lane(0, k).0 as i32));
-    let mut offsets = [[0; 2]; MAX_SAMPLES];
-    offsets.iter_mut().zip(pattern.offsets()).for_each(|(o, p)| *o = p);
-    let mut lane_edge = [[i32x4::ZERO; 3]; MAX_GROUPS_PER_PIXEL];
-    for (j, lane_edge) in lane_edge.iter_mut().enumerate().take(groups_per_pixel) {
-        let lanes = [0, 1, 2, 3].map(|k| lane(j, k));
-        let pixel = i32x4::from(lanes.map(|(dx, _)| dx as i32 * SUBPIXEL_ONE as i32));
-        // The single sample sits at the centre.
-        let offset = |axis: usize| match N {
-            1 => i32x4::ZERO,
-            _ => i32x4::from(lanes.map(|(_, s)| offsets[s][axis])),
-        };
-        let (x, y) = (pixel + offset(0), offset(1));
-        *lane_edge = edges.map(|e| x * i32x4::splat(e.dx as i32) + y * i32x4::splat(e.dy as i32));
-    }
+    let (lane_x, lane_edge) = lane_constants::<N>(&edges, pattern);
     // Groups start at multiples of a group's pixels from the tile's left edge, so they never
     // leave a row.
     let x_start = rect.x0 - (rect.x0 - tile.rect.x0) % pixels_per_group as u32;
@@ -184,7 +169,8 @@ fn resolve_lanes<const N: usize>(
         for _ in (x_start..rect.x1).step_by(pixels_per_group) {
             for e in &mut lanes[..groups_per_pixel] {
                 let mut outside = e[0] | e[1] | e[2];
-                // With one pixel per group, every lane is inside the rectangle.
+                // A lane left of `x0` or right of `x1` has a negative difference. With one
+                // pixel per group, every lane is inside the rectangle.
                 if pixels_per_group > 1 {
                     outside |= (xs - x0) | (x1 - xs);
                 }
@@ -201,6 +187,35 @@ fn resolve_lanes<const N: usize>(
         }
     }
 }
+
+/// The constants of [`resolve_lanes`]'s lanes: the pixel (right of the group's first) of each
+/// lane, and per group of a pixel each edge's value at each lane's sample less its value at
+/// the first pixel's centre. Lane `k` of group `j` is sample `(j · LANES + k) mod N` of the
+/// pixel `(j · LANES + k) / N` to the right.
+#[inline]
+fn lane_constants<const N: usize>(edges: &[Edge; 3], pattern: SamplePattern) -> LaneConstants {
+    let lane = |j: usize, k: usize| ((j * LANES + k) / N, (j * LANES + k) % N);
+    let lane_x = i32x4::from(LANE_INDEX.map(|k| lane(0, k).0 as i32));
+    let mut offsets = [[0; 2]; MAX_SAMPLES];
+    offsets.iter_mut().zip(pattern.offsets()).for_each(|(o, p)| *o = p);
+    let mut lane_edge = [[i32x4::ZERO; 3]; MAX_GROUPS_PER_PIXEL];
+    for (j, lane_edge) in lane_edge.iter_mut().enumerate().take((N / LANES).max(1)) {
+        let lanes = LANE_INDEX.map(|k| lane(j, k));
+        let pixel = i32x4::from(lanes.map(|(dx, _)| dx as i32 * SUBPIXEL_ONE as i32));
+        // The single sample sits at the centre.
+        let offset = |axis: usize| match N {
+            1 => i32x4::ZERO,
+            _ => i32x4::from(lanes.map(|(_, s)| offsets[s][axis])),
+        };
+        let (x, y) = (pixel + offset(0), offset(1));
+        *lane_edge = edges.map(|e| x * i32x4::splat(e.dx as i32) + y * i32x4::splat(e.dy as i32));
+    }
+    (lane_x, lane_edge)
+}
+
+/// Per lane, its pixel to the right of the group's first; per group of a pixel and edge, the
+/// lanes' edge values less the value at the first pixel's centre.
+type LaneConstants = (i32x4, [[i32x4; 3]; MAX_GROUPS_PER_PIXEL]);
 
 /// `z` clamped to [0, 1] exactly as `f32::clamp` in `TriangleSetup::depth_at` does: `z` is
 /// never NaN (vertex depths and barycentrics are finite), and `maxps`/`minps` with the bound
