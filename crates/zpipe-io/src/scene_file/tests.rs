@@ -1,8 +1,14 @@
 //! Scene-file tests: every key, every default, every kind of error and its exact message.
 
 use std::fs;
+use std::path::PathBuf;
+use std::sync::Arc;
 
-use glam::Vec3;
+use glam::{DVec3, Vec3};
+use zpipe::{
+    Animation, Antialias, Camera, CullMode, DirectionalLight, Encoding, Frequency, ImageSettings, Light, Lighting,
+    Material, Mesh, NormalsMode, Object, Orbit, PointLight, RenderSettings, Rotation, Transform, Visibility,
+};
 
 use super::*;
 use crate::load_mesh;
