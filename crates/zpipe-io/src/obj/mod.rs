@@ -8,20 +8,32 @@
 //! reader given to `tobj` counts the lines it hands out (tobj stops at the first bad line,
 //! so the count is that line), and a face survey checks every face's arity and indices
 //! before `tobj` runs.
+//!
+//! Here are the entry points and the order of the passes; `lines` holds the line reader,
+//! `survey` the passes `tobj` does not make, and `convert` what turns `tobj`'s models,
+//! material libraries and errors into ours.
 
 use std::cell::RefCell;
-use std::collections::VecDeque;
 use std::fs::File;
-use std::io::{BufRead, BufReader, Read};
+use std::io::{BufRead, BufReader};
 use std::path::Path;
 
-use glam::{Vec2, Vec3};
-use zpipe::budget::{Bytes, MAX_BYTES_PER_TRIANGLE};
+use zpipe::budget::Bytes;
 use zpipe::{Mesh, MeshError};
 
+use self::convert::{Libraries, Merged, describe, warn_unknown_materials};
+use self::lines::{Failure, READ_BUFFER_BYTES};
+use self::survey::{Counts, count_elements, first_non_finite_vertex_line, memory_needed, survey_faces};
 use crate::Error;
 use crate::meshes::{MeshPart, submesh};
-use crate::mtl::{self, MaterialSource};
+use crate::mtl::MaterialSource;
+
+mod convert;
+mod lines;
+mod survey;
+
+pub use self::lines::MAX_LINE_BYTES;
+pub(crate) use self::lines::{LineCounter, for_each_line_of};
 
 /// Loads the OBJ file at `path`, streaming it: whatever the file holds, memory stays bounded
 /// by the mesh it describes (and one line, at most [`MAX_LINE_BYTES`]). Material libraries
@@ -96,42 +108,6 @@ impl Parsed {
     }
 }
 
-/// What the material loader called by `tobj` keeps between libraries.
-struct Libraries {
-    /// The lines of the `mtllib` statements not read yet (`tobj` reads them in order).
-    lines: VecDeque<usize>,
-    /// Every library's materials, in `tobj`'s numbering.
-    materials: Vec<MaterialSource>,
-    /// The first library that failed.
-    error: Option<Error>,
-    /// Whether a library was not found (then its materials' `usemtl`s are not warned about).
-    missing: bool,
-}
-
-impl Libraries {
-    /// Reads the library `name` that `file` names next, if `read` says so.
-    fn load(&mut self, file: &Path, name: &Path, read: bool) -> tobj::MTLLoadResult {
-        let line = self.lines.pop_front().unwrap_or(0);
-        if !read || self.error.is_some() {
-            return Err(tobj::LoadError::OpenFileFailed);
-        }
-        match mtl::load_library(file, line, name) {
-            Ok(None) => {
-                self.missing = true;
-                Err(tobj::LoadError::OpenFileFailed)
-            }
-            Ok(Some((library, materials))) => {
-                self.materials.extend(materials);
-                Ok(library)
-            }
-            Err(e) => {
-                self.error = Some(e);
-                Err(tobj::LoadError::MaterialParseError)
-            }
-        }
-    }
-}
-
 /// Parses the OBJ text that `open` reads, afresh for each of the passes: element counts,
 /// the face survey, then `tobj` itself (and, for an error, a search for its line).
 fn parse_from<R: BufRead>(
@@ -192,260 +168,6 @@ fn parse_from<R: BufRead>(
     Ok(Parsed { mesh: result, triangle_materials: mesh.materials, materials })
 }
 
-/// Warns about each `usemtl` of a material that no library defines.
-fn warn_unknown_materials(file: &Path, uses: &[(usize, String)], library: &[tobj::Material]) {
-    for (line, name) in uses {
-        if !library.iter().any(|m| &m.name == name) {
-            mtl::warn(&format!(
-                "{}:{line}: no material {name:?} in the material libraries; using the default",
-                file.display()
-            ));
-        }
-    }
-}
-
-/// Bytes read from a file at a time.
-const READ_BUFFER_BYTES: usize = 1 << 16;
-
-/// The longest line read. OBJ lines are short — a vertex, a face of a few corners; a longer
-/// one is a broken or hostile file, refused before it is held in memory.
-pub const MAX_LINE_BYTES: usize = 16 << 20;
-
-/// Why a pass over the lines stopped.
-enum Failure {
-    /// Reading failed.
-    Io(std::io::Error),
-    /// Line `.0` is wrong: `.1`.
-    Syntax(usize, String),
-}
-
-/// Calls `f` with every line of `reader` (without its newline) and its 1-based number, until
-/// `f` fails; refuses a line longer than [`MAX_LINE_BYTES`] without reading all of it.
-fn for_each_line<R: BufRead>(
-    mut reader: R,
-    mut f: impl FnMut(usize, &[u8]) -> Result<(), String>,
-) -> Result<(), Failure> {
-    let mut buf = Vec::new();
-    for number in 1.. {
-        buf.clear();
-        let limit = MAX_LINE_BYTES as u64 + 1;
-        if (&mut reader).take(limit).read_until(b'\n', &mut buf).map_err(Failure::Io)? == 0 {
-            break;
-        }
-        let line = buf.strip_suffix(b"\n").unwrap_or(&buf);
-        if line.len() > MAX_LINE_BYTES {
-            return Err(Failure::Syntax(number, format!("line longer than {} MiB", MAX_LINE_BYTES >> 20)));
-        }
-        f(number, line).map_err(|message| Failure::Syntax(number, message))?;
-    }
-    Ok(())
-}
-
-/// Calls `f` with the words of every line of the text file `path` that `reader` reads; its
-/// error becomes an [`Error::Syntax`] at that line.
-pub(crate) fn for_each_line_of(
-    reader: impl BufRead,
-    path: &Path,
-    mut f: impl FnMut(&[&str]) -> Result<(), String>,
-) -> Result<(), Error> {
-    for_each_line(reader, |_, line| f(&statement_words(&String::from_utf8_lossy(line)).collect::<Vec<_>>())).map_err(
-        |failure| match failure {
-            Failure::Io(e) => Error::io(path, e),
-            Failure::Syntax(line, message) => Error::Syntax { file: path.into(), line, message },
-        },
-    )
-}
-
-/// The models (`o` and `g` groups) of a file, appended into one mesh.
-#[derive(Default)]
-struct Merged {
-    positions: Vec<Vec3>,
-    triangles: Vec<[u32; 3]>,
-    normals: Vec<Vec3>,
-    normal_triangles: Vec<[u32; 3]>,
-    tex_coords: Vec<Vec2>,
-    tex_coord_triangles: Vec<[u32; 3]>,
-    /// The material of each triangle, as `tobj` numbers them.
-    materials: Vec<Option<usize>>,
-}
-
-impl Merged {
-    /// Appends one of tobj's models, its indices offset past what is already there; normals
-    /// and texture coordinates only when every face of the file has them.
-    fn append(&mut self, m: &tobj::Mesh, survey: &Survey) {
-        self.materials.extend(std::iter::repeat_n(m.material_id, m.indices.len() / 3));
-        append_indexed(&mut self.positions, &mut self.triangles, (&m.positions, 3, Vec3::from_slice), &m.indices);
-        if survey.every_face_has_normals {
-            append_indexed(
-                &mut self.normals,
-                &mut self.normal_triangles,
-                (&m.normals, 3, Vec3::from_slice),
-                &m.normal_indices,
-            );
-        }
-        if survey.every_face_has_tex_coords {
-            let (uvs, uv_triangles) = (&mut self.tex_coords, &mut self.tex_coord_triangles);
-            append_indexed(uvs, uv_triangles, (&m.texcoords, 2, Vec2::from_slice), &m.texcoord_indices);
-        }
-    }
-}
-
-/// tobj's flat floats, how many make one value, and how to make it.
-type FlatValues<'a, T> = (&'a [f32], usize, fn(&[f32]) -> T);
-
-/// Appends tobj's values and their triangle `indices`, offset past the values already there.
-fn append_indexed<T>(
-    values: &mut Vec<T>,
-    triangles: &mut Vec<[u32; 3]>,
-    (new_values, width, from_slice): FlatValues<'_, T>,
-    indices: &[u32],
-) {
-    let base = values.len() as u32;
-    values.extend(new_values.chunks_exact(width).map(from_slice));
-    triangles.extend(indices.chunks_exact(3).map(|t| [t[0] + base, t[1] + base, t[2] + base]));
-}
-
-/// What the face survey learned.
-struct Survey {
-    every_face_has_normals: bool,
-    every_face_has_tex_coords: bool,
-    /// The line of each `mtllib`.
-    library_lines: Vec<usize>,
-    /// The line and material name of each `usemtl`.
-    material_uses: Vec<(usize, String)>,
-}
-
-/// Checks every `f` statement: at least three vertices, and every index in range (OBJ
-/// indices start at 1; negative ones count back from the last element defined so far) of
-/// the `total` elements of each kind. `tobj` reads an `l` statement exactly as an `f`, and
-/// keeps one of three or more points as a polygon, so those are checked the same way.
-fn survey_faces(reader: impl BufRead, total: [usize; 3]) -> Result<Survey, Failure> {
-    let mut seen = [0usize; 3];
-    let (mut every_face_has_normals, mut every_face_has_tex_coords) = (true, true);
-    let (mut library_lines, mut material_uses) = (Vec::new(), Vec::new());
-    for_each_line(reader, |number, line| {
-        let line = String::from_utf8_lossy(line);
-        let mut words = statement_words(&line);
-        match words.next() {
-            Some("mtllib") => library_lines.push(number),
-            // The name as `tobj` reads it: the rest of the line.
-            Some("usemtl") => {
-                material_uses.push((number, line.trim().split_once(' ').unwrap_or_default().1.trim().to_owned()))
-            }
-            Some("v") => seen[0] += 1,
-            Some("vt") => seen[1] += 1,
-            Some("vn") => seen[2] += 1,
-            Some(keyword @ ("f" | "l")) => {
-                let corners = words.clone().count();
-                if corners < 3 {
-                    if keyword == "l" {
-                        return Ok(()); // a point or a line: tobj ignores it
-                    }
-                    return Err(format!("a face needs at least 3 vertices, this one has {corners}"));
-                }
-                if corners > MAX_FACE_VERTICES {
-                    let what = if keyword == "f" { "face" } else { "line" };
-                    return Err(format!("a {what} with {corners} vertices; at most {MAX_FACE_VERTICES} are supported"));
-                }
-                for corner in words {
-                    let parts: Vec<&str> = corner.split('/').collect();
-                    every_face_has_tex_coords &= parts.get(1).is_some_and(|p| !p.is_empty());
-                    every_face_has_normals &= parts.get(2).is_some_and(|p| !p.is_empty());
-                    for (kind, part) in parts.iter().enumerate().take(3).filter(|(_, p)| !p.is_empty()) {
-                        check_index(part.as_bytes(), kind, seen[kind], total[kind])?;
-                    }
-                }
-            }
-            _ => {}
-        }
-        Ok(())
-    })?;
-    Ok(Survey { every_face_has_normals, every_face_has_tex_coords, library_lines, material_uses })
-}
-
-/// The most vertices a face may have. Meshes are made of triangles and quads; a polygon
-/// beyond this is a broken or hostile file, and would fan into as many triangles piled on
-/// each other (a face of 10⁷ vertices took nine minutes to draw).
-const MAX_FACE_VERTICES: usize = 1 << 16;
-
-const ELEMENT_NAMES: [&str; 3] = ["vertex", "texture coordinate", "normal"];
-
-/// Checks one index of kind `kind` (0: v, 1: vt, 2: vn) against the elements defined so far
-/// (`seen`) and in the whole file (`total`).
-fn check_index(text: &[u8], kind: usize, seen: usize, total: usize) -> Result<(), String> {
-    let name = ELEMENT_NAMES[kind];
-    let shown = String::from_utf8_lossy(text);
-    let index: i64 = shown.parse().map_err(|_| format!("bad {name} index {shown:?} in a face"))?;
-    let valid = match index {
-        0 => false,
-        i if i > 0 => i as u64 <= total as u64,
-        i => i.unsigned_abs() <= seen as u64,
-    };
-    if valid {
-        return Ok(());
-    }
-    let range = if index < 0 { format!("{seen} defined so far") } else { format!("{total} in the file") };
-    Err(format!("{name} index {index} is out of range ({range}; OBJ indices start at 1)"))
-}
-
-/// What the first pass counts.
-struct Counts {
-    /// `v`, `vt` and `vn` statements.
-    elements: [usize; 3],
-    /// Triangles the faces fan into.
-    triangles: usize,
-}
-
-/// Counts the `v`, `vt` and `vn` statements and the triangles of the faces.
-fn count_elements(reader: impl BufRead) -> Result<Counts, Failure> {
-    let mut counts = Counts { elements: [0; 3], triangles: 0 };
-    for_each_line(reader, |_, line| {
-        let line = String::from_utf8_lossy(line);
-        let mut words = statement_words(&line);
-        match words.next() {
-            Some("v") => counts.elements[0] += 1,
-            Some("vt") => counts.elements[1] += 1,
-            Some("vn") => counts.elements[2] += 1,
-            Some("f") => counts.triangles += words.count().saturating_sub(2),
-            _ => {}
-        }
-        Ok(())
-    })?;
-    Ok(counts)
-}
-
-/// Bytes a mesh of these elements and triangles takes, loaded (`tobj`'s arrays, then the
-/// mesh's own) and drawn (the pipeline's per-triangle data, at most).
-fn memory_needed([positions, tex_coords, normals]: [usize; 3], triangles: usize) -> u64 {
-    const LOADED: u64 = 2; // tobj's copy and the mesh's
-    let elements = (12 * positions + 8 * tex_coords + 12 * normals) as u64;
-    let indices = triangles as u64 * 3 * 3 * size_of::<u32>() as u64;
-    LOADED * (elements + indices) + triangles as u64 * MAX_BYTES_PER_TRIANGLE
-}
-
-/// The words of a statement, split as `tobj` splits them (at any Unicode whitespace, which
-/// includes vertical tabs and no-break spaces), so that the passes see the statements it sees.
-fn statement_words(line: &str) -> std::str::SplitWhitespace<'_> {
-    line.split_whitespace()
-}
-
-/// The first `v` line with a coordinate that parses as NaN or infinity.
-fn first_non_finite_vertex_line(reader: impl BufRead) -> Option<usize> {
-    let mut found = None;
-    // The pass stops at the first such line, through its one "error".
-    let _ = for_each_line(reader, |number, line| {
-        let text = std::str::from_utf8(line).unwrap_or("");
-        let mut words = text.split_whitespace();
-        let bad = words.next() == Some("v") && words.take(3).any(|w| w.parse::<f32>().is_ok_and(|x| !x.is_finite()));
-        if bad {
-            found = Some(number);
-            return Err(String::new());
-        }
-        Ok(())
-    });
-    found
-}
-
 /// A mesh-level error, with a line where one can be found (in the text `reader` reads).
 fn mesh_error<R: BufRead>(reader: Result<R, Error>, file: &Path, e: MeshError) -> Error {
     let line = match (&e, reader) {
@@ -463,84 +185,10 @@ fn mesh_error<R: BufRead>(reader: Result<R, Error>, file: &Path, e: MeshError) -
     }
 }
 
-fn describe(e: tobj::LoadError) -> String {
-    use tobj::LoadError as E;
-    match e {
-        E::ReadError => "not a text file (invalid UTF-8)".into(),
-        E::PositionParseError => "bad vertex: expected `v x y z` with 3 numbers".into(),
-        E::NormalParseError => "bad normal: expected `vn x y z` with 3 numbers".into(),
-        E::TexcoordParseError => "bad texture coordinate: expected `vt u v` with numbers".into(),
-        E::FaceParseError => "bad face: expected vertex references like 1, 1/2, 1//3 or 1/2/3".into(),
-        E::ScalingByZeroError => "vertex weight w is 0".into(),
-        E::ColorParseError => "bad vertex: expected `v x y z` or `v x y z r g b`".into(),
-        other => other.to_string(),
-    }
-}
-
-/// What `tobj` reads: the file a line at a time, the lines counted, to say where `tobj`
-/// stopped; for OBJ files, with `l` (polyline) statements turned into comments — `tobj`
-/// would fan a polyline of three or more points into triangles, and lines are not drawn.
-pub(crate) struct LineCounter<R> {
-    inner: R,
-    line: Vec<u8>,
-    at: usize,
-    lines: usize,
-    polylines_as_comments: bool,
-}
-
-impl<R: BufRead> LineCounter<R> {
-    /// Counts the lines of `inner` and changes nothing (for `.mtl` files).
-    pub(crate) fn new(inner: R) -> Self {
-        Self { inner, line: Vec::new(), at: 0, lines: 0, polylines_as_comments: false }
-    }
-
-    /// Counts the lines of an OBJ file and comments out its polylines.
-    fn obj(inner: R) -> Self {
-        Self { polylines_as_comments: true, ..Self::new(inner) }
-    }
-
-    /// The 1-based number of the last line read (the one a parse error is on: `tobj` reads a
-    /// line to its end before it parses it, and no further).
-    pub(crate) fn line(&self) -> usize {
-        self.lines
-    }
-}
-
-impl<R: BufRead> Read for LineCounter<R> {
-    fn read(&mut self, buf: &mut [u8]) -> std::io::Result<usize> {
-        let available = self.fill_buf()?;
-        let n = available.len().min(buf.len());
-        buf[..n].copy_from_slice(&available[..n]);
-        self.consume(n);
-        Ok(n)
-    }
-}
-
-impl<R: BufRead> BufRead for LineCounter<R> {
-    fn fill_buf(&mut self) -> std::io::Result<&[u8]> {
-        if self.at == self.line.len() {
-            // The survey has seen every line, so none is longer than MAX_LINE_BYTES.
-            self.line.clear();
-            self.at = 0;
-            if self.inner.read_until(b'\n', &mut self.line)? > 0 {
-                self.lines += 1;
-            }
-            let polyline = || statement_words(&String::from_utf8_lossy(&self.line)).next() == Some("l");
-            if self.polylines_as_comments && polyline() {
-                let start = self.line.iter().position(|&b| b == b'l').unwrap_or(0);
-                self.line[start] = b'#';
-            }
-        }
-        Ok(&self.line[self.at..])
-    }
-
-    fn consume(&mut self, amount: usize) {
-        self.at = (self.at + amount).min(self.line.len());
-    }
-}
-
 #[cfg(test)]
 mod tests {
+    use glam::{Vec2, Vec3};
+
     use super::*;
 
     fn parse_str(text: &str) -> Result<Mesh, Error> {

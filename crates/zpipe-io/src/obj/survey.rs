@@ -1,0 +1,145 @@
+//! The passes over an OBJ file that `tobj` does not make: the element count that the memory
+//! limit is checked against, the face survey that checks every face before `tobj` reads it
+//! (and finds the `mtllib` and `usemtl` lines), and the search for the line of a vertex that
+//! is not finite.
+
+use std::io::BufRead;
+
+use zpipe::budget::MAX_BYTES_PER_TRIANGLE;
+
+use super::lines::{Failure, for_each_line, statement_words};
+
+/// What the first pass counts.
+pub(super) struct Counts {
+    /// `v`, `vt` and `vn` statements.
+    pub(super) elements: [usize; 3],
+    /// Triangles the faces fan into.
+    pub(super) triangles: usize,
+}
+
+/// Counts the `v`, `vt` and `vn` statements and the triangles of the faces.
+pub(super) fn count_elements(reader: impl BufRead) -> Result<Counts, Failure> {
+    let mut counts = Counts { elements: [0; 3], triangles: 0 };
+    for_each_line(reader, |_, line| {
+        let line = String::from_utf8_lossy(line);
+        let mut words = statement_words(&line);
+        match words.next() {
+            Some("v") => counts.elements[0] += 1,
+            Some("vt") => counts.elements[1] += 1,
+            Some("vn") => counts.elements[2] += 1,
+            Some("f") => counts.triangles += words.count().saturating_sub(2),
+            _ => {}
+        }
+        Ok(())
+    })?;
+    Ok(counts)
+}
+
+/// Bytes a mesh of these elements and triangles takes, loaded (`tobj`'s arrays, then the
+/// mesh's own) and drawn (the pipeline's per-triangle data, at most).
+pub(super) fn memory_needed([positions, tex_coords, normals]: [usize; 3], triangles: usize) -> u64 {
+    const LOADED: u64 = 2; // tobj's copy and the mesh's
+    let elements = (12 * positions + 8 * tex_coords + 12 * normals) as u64;
+    let indices = triangles as u64 * 3 * 3 * size_of::<u32>() as u64;
+    LOADED * (elements + indices) + triangles as u64 * MAX_BYTES_PER_TRIANGLE
+}
+
+/// What the face survey learned.
+pub(super) struct Survey {
+    pub(super) every_face_has_normals: bool,
+    pub(super) every_face_has_tex_coords: bool,
+    /// The line of each `mtllib`.
+    pub(super) library_lines: Vec<usize>,
+    /// The line and material name of each `usemtl`.
+    pub(super) material_uses: Vec<(usize, String)>,
+}
+
+/// Checks every `f` statement: at least three vertices, and every index in range (OBJ
+/// indices start at 1; negative ones count back from the last element defined so far) of
+/// the `total` elements of each kind. `tobj` reads an `l` statement exactly as an `f`, and
+/// keeps one of three or more points as a polygon, so those are checked the same way.
+pub(super) fn survey_faces(reader: impl BufRead, total: [usize; 3]) -> Result<Survey, Failure> {
+    let mut seen = [0usize; 3];
+    let (mut every_face_has_normals, mut every_face_has_tex_coords) = (true, true);
+    let (mut library_lines, mut material_uses) = (Vec::new(), Vec::new());
+    for_each_line(reader, |number, line| {
+        let line = String::from_utf8_lossy(line);
+        let mut words = statement_words(&line);
+        match words.next() {
+            Some("mtllib") => library_lines.push(number),
+            // The name as `tobj` reads it: the rest of the line.
+            Some("usemtl") => {
+                material_uses.push((number, line.trim().split_once(' ').unwrap_or_default().1.trim().to_owned()))
+            }
+            Some("v") => seen[0] += 1,
+            Some("vt") => seen[1] += 1,
+            Some("vn") => seen[2] += 1,
+            Some(keyword @ ("f" | "l")) => {
+                let corners = words.clone().count();
+                if corners < 3 {
+                    if keyword == "l" {
+                        return Ok(()); // a point or a line: tobj ignores it
+                    }
+                    return Err(format!("a face needs at least 3 vertices, this one has {corners}"));
+                }
+                if corners > MAX_FACE_VERTICES {
+                    let what = if keyword == "f" { "face" } else { "line" };
+                    return Err(format!("a {what} with {corners} vertices; at most {MAX_FACE_VERTICES} are supported"));
+                }
+                for corner in words {
+                    let parts: Vec<&str> = corner.split('/').collect();
+                    every_face_has_tex_coords &= parts.get(1).is_some_and(|p| !p.is_empty());
+                    every_face_has_normals &= parts.get(2).is_some_and(|p| !p.is_empty());
+                    for (kind, part) in parts.iter().enumerate().take(3).filter(|(_, p)| !p.is_empty()) {
+                        check_index(part.as_bytes(), kind, seen[kind], total[kind])?;
+                    }
+                }
+            }
+            _ => {}
+        }
+        Ok(())
+    })?;
+    Ok(Survey { every_face_has_normals, every_face_has_tex_coords, library_lines, material_uses })
+}
+
+/// The most vertices a face may have. Meshes are made of triangles and quads; a polygon
+/// beyond this is a broken or hostile file, and would fan into as many triangles piled on
+/// each other (a face of 10⁷ vertices took nine minutes to draw).
+const MAX_FACE_VERTICES: usize = 1 << 16;
+
+const ELEMENT_NAMES: [&str; 3] = ["vertex", "texture coordinate", "normal"];
+
+/// Checks one index of kind `kind` (0: v, 1: vt, 2: vn) against the elements defined so far
+/// (`seen`) and in the whole file (`total`).
+fn check_index(text: &[u8], kind: usize, seen: usize, total: usize) -> Result<(), String> {
+    let name = ELEMENT_NAMES[kind];
+    let shown = String::from_utf8_lossy(text);
+    let index: i64 = shown.parse().map_err(|_| format!("bad {name} index {shown:?} in a face"))?;
+    let valid = match index {
+        0 => false,
+        i if i > 0 => i as u64 <= total as u64,
+        i => i.unsigned_abs() <= seen as u64,
+    };
+    if valid {
+        return Ok(());
+    }
+    let range = if index < 0 { format!("{seen} defined so far") } else { format!("{total} in the file") };
+    Err(format!("{name} index {index} is out of range ({range}; OBJ indices start at 1)"))
+}
+
+/// The first `v` line with a coordinate that parses as NaN or infinity.
+pub(super) fn first_non_finite_vertex_line(reader: impl BufRead) -> Option<usize> {
+    let mut found = None;
+    // The pass stops at the first such line, through its one "error".
+    let _ = for_each_line(reader, |number, line| {
+        let text = std::str::from_utf8(line).unwrap_or("");
+        let mut words = text.split_whitespace();
+        let bad = words.next() == Some("v") && words.take(3).any(|w| w.parse::<f32>().is_ok_and(|x| !x.is_finite()));
+        if bad {
+            found = Some(number);
+            return Err(String::new());
+        }
+        Ok(())
+    });
+    found
+}
