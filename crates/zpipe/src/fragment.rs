@@ -266,24 +266,52 @@ where
             let row = (y - rect.y0) as usize * size;
             let (pixels, _) = visibility[row * N..][..width * N].as_chunks::<N>();
             for ((x, ids), offset) in (rect.x0..).zip(pixels).zip(row..) {
-                // Each triangle the samples show, with the samples that show it: mostly one
-                // triangle (or none) in all of them.
-                let mut todo = all;
-                while todo != 0 {
-                    let id = ids[todo.trailing_zeros() as usize];
-                    let mask = samples_showing(ids, id);
-                    todo &= !mask;
-                    let target = (offset as u32, mask);
-                    if id != NO_TRIANGLE {
-                        let centre = [pixel_centre(i64::from(x)), pixel_centre(i64::from(y))];
-                        self.push(id, centre, (x, y), target, &mut colors);
-                    } else if let Some(background) = background {
-                        colors.write(target, background);
-                    }
+                // Mostly one triangle (or none) in all samples.
+                if samples_showing(ids, ids[0]) == all {
+                    self.shade((ids[0], (x, y)), (offset as u32, all), background, &mut colors);
+                } else {
+                    self.shade_mixed(ids, (x, y), offset as u32, background, &mut colors);
                 }
             }
         }
         self.flush(&mut colors);
+    }
+
+    /// Shades the samples `target` of pixel `xy` with triangle `id`, or `background`.
+    #[inline(always)]
+    fn shade(
+        &mut self,
+        (id, xy): (u32, (u32, u32)),
+        target: Target,
+        background: Option<Vec3>,
+        colors: &mut Colors<'_>,
+    ) {
+        if id != NO_TRIANGLE {
+            let centre = [pixel_centre(i64::from(xy.0)), pixel_centre(i64::from(xy.1))];
+            self.push(id, centre, xy, target, colors);
+        } else if let Some(background) = background {
+            colors.write(target, background);
+        }
+    }
+
+    /// A pixel whose samples show several triangles: each is shaded once, for the samples
+    /// that show it. Out of line, to keep the loop over the other pixels small.
+    #[inline(never)]
+    fn shade_mixed<const N: usize>(
+        &mut self,
+        ids: &[u32; N],
+        xy: (u32, u32),
+        offset: u32,
+        background: Option<Vec3>,
+        colors: &mut Colors<'_>,
+    ) {
+        let mut todo = (1u32 << N) - 1;
+        while todo != 0 {
+            let id = ids[todo.trailing_zeros() as usize];
+            let mask = samples_showing(ids, id);
+            todo &= !mask;
+            self.shade((id, xy), (offset, mask), background, colors);
+        }
     }
 
     /// Queues the fragment of triangle `id` at sub-pixel point `at` of pixel `xy` for the
