@@ -9,8 +9,9 @@
 //!
 //! The rasterizer decides a sample `o` of triangle `T` as the pixel centre of `T − o`
 //! ([`sample_triangle`]): edge functions are translation-invariant integers, so this gives
-//! exactly the coverage and depth at the sample point, with the same fill rule, and the
-//! single-sample rasterizer runs unchanged on each sample plane.
+//! exactly the coverage and depth at the sample point, with the same fill rule. The scalar
+//! rasterizer runs unchanged on `T − o`; the lane rasterizer adds `o` through the edges'
+//! slopes to the pixel centre's values, which is the same integer.
 
 use crate::fixed::{HALF_PIXEL, SUBPIXEL_ONE};
 use crate::framebuffer::PixelRect;
