@@ -93,15 +93,18 @@ pub fn shade_forward<S: Shader>(
 /// The mask of the samples whose visibility in `ids` is `id`, four at a time.
 #[inline]
 fn samples_showing(ids: &[u32], id: u32) -> u32 {
-    let mut groups = ids.chunks_exact(4);
+    let mut groups = ids.chunks_exact(ID_LANES);
     let mut mask = 0;
     for (g, group) in groups.by_ref().enumerate() {
-        let group = i32x4::from(cast::<[u32; 4], [i32; 4]>(group.try_into().expect("four samples")));
-        mask |= (group.simd_eq(i32x4::splat(id as i32)).to_bitmask() as u32) << (4 * g);
+        let group = i32x4::from(cast::<[u32; ID_LANES], [i32; ID_LANES]>(group.try_into().expect("a lane group")));
+        mask |= (group.simd_eq(i32x4::splat(id as i32)).to_bitmask() as u32) << (ID_LANES * g);
     }
-    let done = ids.len() & !3;
+    let done = ids.len() - groups.remainder().len();
     groups.remainder().iter().enumerate().fold(mask, |m, (s, &i)| m | u32::from(i == id) << (done + s))
 }
+
+/// Sample ids compared at once: an `i32x4`.
+const ID_LANES: usize = 4;
 
 /// The triangle a run of pixels shows, with what shading each of them needs.
 #[derive(Clone, Copy)]

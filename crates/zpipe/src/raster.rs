@@ -104,8 +104,8 @@ pub fn resolve_sample_visibility(
         c[0].max(c[1]).max(c[2]) - c[0].min(c[1]).min(c[2])
     };
     let tiny = rect.x1 - rect.x0 <= MAX_SCALAR_SIDE && rect.y1 - rect.y0 <= MAX_SCALAR_SIDE;
-    // `EQUAL` (only the wireframe overlay's, which is shaded forward) is rare enough to go
-    // sample by sample.
+    // `EQUAL` (only the wireframe overlay's, which is shaded forward anyway) goes sample by
+    // sample: a third depth test in the lane loop costs 2 % of a 4× frame (callgrind).
     let lanes = depth_mode.test != DepthTest::Equal && !tiny;
     if lanes && extent(0) <= MAX_EXTENT_X8 && extent(1) <= MAX_EXTENT_X8 {
         match tile.samples {
@@ -117,18 +117,9 @@ pub fn resolve_sample_visibility(
             _ => {}
         }
     }
-    if tile.samples == 1 {
-        return rasterize(tri, rect, |x, y, e| {
-            fragment::resolve_visibility(tri, e, id, depth_mode, tile.sample_mut(x, y, 0))
-        });
-    }
-    for (s, offset) in pattern.offsets().enumerate() {
-        if let Some(at_sample) = sample_triangle(tri, offset) {
-            rasterize(&at_sample, rect, |x, y, e| {
-                fragment::resolve_visibility(&at_sample, e, id, depth_mode, tile.sample_mut(x, y, s));
-            });
-        }
-    }
+    // A sample's triangle differs from `tri` only in its vertices and box, so `tri`'s depths
+    // and `1 / area` turn the sample's edge values into its depth.
+    rasterize_samples(tri, pattern, tile, |_, e, sample| fragment::resolve_visibility(tri, e, id, depth_mode, sample));
 }
 
 /// [`resolve_sample_visibility`] over `rect` in `i32x4` lane groups, for a triangle small
