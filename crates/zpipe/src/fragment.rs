@@ -130,6 +130,14 @@ struct Batch<V> {
     len: usize,
 }
 
+/// What a fragment's target is: a whole pixel or a single sample, or some samples of a pixel.
+/// Also the index of the batch that collects such fragments.
+#[derive(Clone, Copy, PartialEq, Eq)]
+enum Kind {
+    Whole = 0,
+    Part = 1,
+}
+
 /// Where a fragment's colour goes: the pixel's offset in the tile and the mask of its
 /// samples, or one sample's colour index and 1 (in `u32`s, so that a target is as small as a
 /// `usize`).
@@ -138,10 +146,10 @@ type Target = (u32, u32);
 impl<V: Varyings> Batch<V> {
     /// Shades the queued fragments with `shader` and writes their colours; returns how many.
     #[inline]
-    fn flush<S: Shader<Varyings = V>>(&mut self, shader: &S, colors: &mut Colors<'_>) -> u64 {
+    fn flush<S: Shader<Varyings = V>>(&mut self, shader: &S, colors: &mut Colors<'_>, kind: Kind) -> u64 {
         let mut shaded = [Vec3::ZERO; LANES];
         shader.fragments(&self.fragments[..self.len], &mut shaded[..self.len]);
-        self.targets[..self.len].iter().zip(&shaded).for_each(|(&t, &c)| colors.write(t, c));
+        self.targets[..self.len].iter().zip(&shaded).for_each(|(&t, &c)| colors.write(t, c, kind));
         std::mem::take(&mut self.len) as u64
     }
 }
@@ -164,23 +172,25 @@ impl Colors<'_> {
     }
 
     /// Writes `c` to the samples in `mask` of the pixel at `offset` (or to the sample at
-    /// `offset`).
+    /// `offset`), a target of `kind`.
     #[inline(always)]
-    fn write(&mut self, (offset, mask): Target, c: Vec3) {
+    fn write(&mut self, (offset, mask): Target, c: Vec3, kind: Kind) {
         let offset = offset as usize;
         if self.plane == 0 {
             self.color[offset] = c;
             return;
         }
-        if mask == self.all {
+        if kind == Kind::Whole {
+            debug_assert_eq!(mask, self.all);
             (self.color[offset], self.uniform[offset]) = (c, true);
             return;
         }
+        // Every sample slot is stored, those outside the mask into the slot of the lowest
+        // sample in it (which gets `c` anyway): no branch per sample.
         self.uniform[offset] = false;
-        let mut mask = mask;
-        while mask != 0 {
-            self.color[mask.trailing_zeros() as usize * self.plane + offset] = c;
-            mask &= mask - 1;
+        let home = mask.trailing_zeros() as usize * self.plane + offset;
+        for s in 0..self.all.count_ones() as usize {
+            self.color[if mask >> s & 1 == 1 { s * self.plane + offset } else { home }] = c;
         }
     }
 }
@@ -197,7 +207,7 @@ pub fn shade_tile<'t, S: Shader + 't>(
     background: Option<Vec3>,
     (pattern, antialias): (SamplePattern, Antialias),
 ) -> u64 {
-    let mut shading = Shading { triangle, shader, batch: None, recent: [None; RECENT], shaded: 0 };
+    let mut shading = Shading { triangle, shader, batches: [None, None], recent: [None; RECENT], shaded: 0 };
     let msaa = antialias == Antialias::Msaa;
     match tile.samples {
         2 if msaa => shading.pixels::<2>(tile, background),
@@ -220,7 +230,9 @@ const RECENT: usize = 64;
 struct Shading<'t, V, T, D> {
     triangle: T,
     shader: D,
-    batch: Option<Batch<V>>,
+    /// Fragments for whole pixels (or single samples), and for some samples of a pixel:
+    /// apart, so that writing a batch's colours does not branch on which each is.
+    batches: [Option<Batch<V>>; 2],
     /// Triangles shaded lately, each in slot `id mod RECENT`. Neighbouring pixels mostly show
     /// the same triangle, pixels along an edge (with multisampling) the same two, and the
     /// next row the same few as this one: each is looked up about once per tile.
@@ -247,7 +259,7 @@ where
                     NO_TRIANGLE => background.into_iter().for_each(|b| colors.color[c] = b),
                     id => {
                         let at = [pixel_centre(i64::from(x)) + offset[0], pixel_centre(i64::from(y)) + offset[1]];
-                        self.push(id, at, (x, y), (c as u32, 1), &mut colors);
+                        self.push(id, at, (x, y), ((c as u32, 1), Kind::Whole), &mut colors);
                     }
                 }
             }
@@ -271,7 +283,7 @@ where
             for ((x, ids), offset) in (rect.x0..).zip(pixels).zip(row..) {
                 // Mostly one triangle (or none) in all samples.
                 if samples_showing(ids, ids[0]) == all {
-                    self.shade((ids[0], (x, y)), (offset as u32, all), background, &mut colors);
+                    self.shade((ids[0], (x, y)), ((offset as u32, all), Kind::Whole), background, &mut colors);
                 } else {
                     self.shade_mixed(ids, (x, y), offset as u32, background, &mut colors);
                 }
@@ -285,7 +297,7 @@ where
     fn shade(
         &mut self,
         (id, xy): (u32, (u32, u32)),
-        target: Target,
+        target: (Target, Kind),
         background: Option<Vec3>,
         colors: &mut Colors<'_>,
     ) {
@@ -293,7 +305,7 @@ where
             let centre = [pixel_centre(i64::from(xy.0)), pixel_centre(i64::from(xy.1))];
             self.push(id, centre, xy, target, colors);
         } else if let Some(background) = background {
-            colors.write(target, background);
+            colors.write(target.0, background, target.1);
         }
     }
 
@@ -313,22 +325,22 @@ where
             let id = ids[todo.trailing_zeros() as usize];
             let mask = samples_showing(ids, id);
             todo &= !mask;
-            self.shade((id, xy), (offset, mask), background, colors);
+            self.shade((id, xy), ((offset, mask), Kind::Part), background, colors);
         }
     }
 
     /// Queues the fragment of triangle `id` at sub-pixel point `at` of pixel `xy` for the
     /// samples `target`, shading the batch first when it is full or for another draw.
     #[inline(always)]
-    fn push(&mut self, id: u32, at: [i64; 2], xy: (u32, u32), target: Target, colors: &mut Colors<'_>) {
+    fn push(&mut self, id: u32, at: [i64; 2], xy: (u32, u32), (target, kind): (Target, Kind), colors: &mut Colors<'_>) {
         let (fragment, draw) = self.fragment(id, at, xy);
         // Built only for the first fragment: a batch is several hundred bytes to copy.
-        let b = match &mut self.batch {
+        let b = match &mut self.batches[kind as usize] {
             Some(b) => b,
-            None => self.batch.insert(Batch { draw, fragments: [fragment; LANES], targets: [(0, 0); LANES], len: 0 }),
+            batch => batch.insert(Batch { draw, fragments: [fragment; LANES], targets: [(0, 0); LANES], len: 0 }),
         };
         if b.draw != draw || b.len == LANES {
-            self.shaded += b.flush((self.shader)(b.draw), colors);
+            self.shaded += b.flush((self.shader)(b.draw), colors, kind);
             b.draw = draw;
         }
         (b.fragments[b.len], b.targets[b.len]) = (fragment, target);
@@ -351,8 +363,10 @@ where
 
     /// Shades the queued fragments and writes their colours.
     fn flush(&mut self, colors: &mut Colors<'_>) {
-        if let Some(b) = self.batch.as_mut() {
-            self.shaded += b.flush((self.shader)(b.draw), colors);
+        for (b, kind) in self.batches.iter_mut().zip([Kind::Whole, Kind::Part]) {
+            if let Some(b) = b.as_mut() {
+                self.shaded += b.flush((self.shader)(b.draw), colors, kind);
+            }
         }
     }
 }
