@@ -229,6 +229,7 @@ impl<V: Varyings> Pipeline<V> {
         match self.rasterizer {
             Rasterizer::Tiled => target
                 .tiles_mut()
+                .with_max_len(TILES_PER_TASK)
                 .map(|mut tile| {
                     let index = tile.index;
                     if chunks.iter().all(|c| c.bins.tile(index).is_empty()) {
@@ -322,6 +323,12 @@ fn gather_interpolants<'a, S: Shader + 'a>(
         }
     }
 }
+
+/// Tiles per parallel task: one. A tile's cost ranges from nothing (empty) to a few hundred
+/// microseconds (covered, multisampled), and a task costs about a microsecond, so the
+/// threads split the work at the finest grain and none is left alone with a run of
+/// expensive tiles at the end (measured at 2 threads: cow −5 %, bunny 1080p −10 %).
+const TILES_PER_TASK: usize = 1;
 
 /// How many triangles of a bin ahead the rasterizer prefetches.
 const PREFETCH_AHEAD: usize = 4;
