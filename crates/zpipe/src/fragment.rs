@@ -22,7 +22,8 @@ use wide::i32x4;
 
 use crate::fixed::pixel_centre;
 use crate::framebuffer::{NO_TRIANGLE, PixelMut, Tile};
-use crate::samples::SamplePattern;
+use crate::raster::PixelCoverage;
+use crate::samples::{MAX_SAMPLES, SamplePattern};
 use crate::setup::{Edge, Interpolants, TriangleSetup};
 use crate::shader::{Fragment, Shader, Varyings};
 use crate::shading::real::LANES;
@@ -31,16 +32,22 @@ use crate::state::{Antialias, DepthMode};
 /// A set-up triangle with the data to shade it.
 pub type Shadeable<'a, V> = (&'a TriangleSetup, &'a Interpolants<V>);
 
-/// The fragment of a triangle at pixel `(x, y)`, whose edge values are `e`.
+/// The fragment of a triangle at pixel `(x, y)`, whose edge values are `e`, for the samples
+/// `coverage`.
 #[inline]
-fn fragment_at<V: Varyings>((tri, attrs): Shadeable<'_, V>, e: [i64; 3], (x, y): (u32, u32)) -> Fragment<V> {
+fn fragment_at<V: Varyings>(
+    (tri, attrs): Shadeable<'_, V>,
+    e: [i64; 3],
+    (x, y): (u32, u32),
+    coverage: u32,
+) -> Fragment<V> {
     let b = tri.barycentrics(e);
     let mut varyings = V::interpolate(&attrs.varyings, attrs.perspective_weights(b));
     if V::DERIVATIVES {
         let dw = attrs.perspective_weight_derivatives(b, tri.barycentric_gradients());
         varyings = varyings.with_derivatives(&attrs.varyings, dw);
     }
-    Fragment { x, y, depth: tri.depth_at(b), front_facing: attrs.front_facing, varyings }
+    Fragment { x, y, depth: tri.depth_at(b), front_facing: attrs.front_facing, coverage, varyings }
 }
 
 /// The depth test: whether a fragment at `depth` is kept over `stored` (NaN never is).
@@ -62,15 +69,17 @@ pub fn resolve_visibility(tri: &TriangleSetup, e: [i64; 3], id: u32, depth_mode:
     }
 }
 
-/// Forward shading: the fragment of `tri` at `(x, y)` is depth-tested (early: shaders cannot
-/// write depth) with the depth at the sample's edge values `e`, and shaded now, at the pixel
-/// centre; returns whether the shader ran.
+/// Forward shading of one sample: the fragment of `tri` at `(x, y)` is depth-tested (early:
+/// shaders cannot write depth) with the depth at the sample's edge values `e`, and shaded
+/// now, at the point whose edge values are `at` (the sample itself, or the pixel centre for
+/// the reference rasterizer's multisampling), for the samples `coverage`; returns whether
+/// the shader ran.
 #[inline]
 pub fn shade_forward<S: Shader>(
     shader: &S,
     triangle: Shadeable<'_, S::Varyings>,
-    e: [i64; 3],
-    xy: (u32, u32),
+    (e, at): ([i64; 3], [i64; 3]),
+    (xy, coverage): ((u32, u32), u32),
     depth_mode: DepthMode,
     pixel: PixelMut<'_>,
 ) -> bool {
@@ -79,15 +88,56 @@ pub fn shade_forward<S: Shader>(
     if !passes(depth_mode, depth, *pixel.depth) {
         return false;
     }
-    let (cx, cy) = (pixel_centre(i64::from(xy.0)), pixel_centre(i64::from(xy.1)));
-    let centre = tri.edges().map(|edge| edge.at(cx, cy));
-    if let Some(color) = shader.fragment(&fragment_at(triangle, centre, xy)) {
+    if let Some(color) = shader.fragment(&fragment_at(triangle, at, xy, coverage)) {
         *pixel.color = color;
         if depth_mode.write {
             *pixel.depth = depth;
         }
     }
     true
+}
+
+/// Forward shading of a multisampled pixel (MSAA): each sample `pixel` covers is
+/// depth-tested with the depth at its own edge values; if any passes, the fragment is shaded
+/// once, at the pixel centre, and its colour (and depths) go to the samples that passed —
+/// unless it is discarded. Returns whether the shader ran.
+#[inline]
+pub fn shade_forward_pixel<S: Shader>(
+    shader: &S,
+    triangle: Shadeable<'_, S::Varyings>,
+    (xy, pixel): ((u32, u32), PixelCoverage<'_>),
+    depth_mode: DepthMode,
+    tile: &mut Tile<'_>,
+) -> bool {
+    let PixelCoverage { centre, samples, covered } = pixel;
+    let tri = triangle.0;
+    let mut depths = [0.0; MAX_SAMPLES];
+    let mut passed = 0;
+    for s in (0..samples.len()).filter(|&s| covered >> s & 1 == 1) {
+        depths[s] = tri.depth_at(tri.barycentrics(samples[s]));
+        if passes(depth_mode, depths[s], *tile.sample_mut(xy.0, xy.1, s).depth) {
+            passed |= 1 << s;
+        }
+    }
+    if passed == 0 {
+        return false;
+    }
+    if let Some(color) = shader.fragment(&fragment_at(triangle, centre, xy, passed)) {
+        for s in (0..samples.len()).filter(|&s| passed >> s & 1 == 1) {
+            let pixel = tile.sample_mut(xy.0, xy.1, s);
+            *pixel.color = color;
+            if depth_mode.write {
+                *pixel.depth = depths[s];
+            }
+        }
+    }
+    true
+}
+
+/// The edge values of `tri` at the centre of pixel `(x, y)`.
+#[inline]
+pub fn centre_edges(tri: &TriangleSetup, (x, y): (u32, u32)) -> [i64; 3] {
+    tri.edges().map(|edge| edge.at(pixel_centre(i64::from(x)), pixel_centre(i64::from(y))))
 }
 
 /// The mask of the samples whose visibility in `ids` is `id`, four at a time.
@@ -139,8 +189,8 @@ enum Kind {
 }
 
 /// Where a fragment's colour goes: the pixel's offset in the tile and the mask of its
-/// samples, or one sample's colour index and 1 (in `u32`s, so that a target is as small as a
-/// `usize`).
+/// samples, or one sample's colour index and its bit (in `u32`s, so that a target is as small
+/// as a `usize`).
 type Target = (u32, u32);
 
 impl<V: Varyings> Batch<V> {
@@ -259,7 +309,7 @@ where
                     NO_TRIANGLE => background.into_iter().for_each(|b| colors.color[c] = b),
                     id => {
                         let at = [pixel_centre(i64::from(x)) + offset[0], pixel_centre(i64::from(y)) + offset[1]];
-                        self.push(id, at, (x, y), ((c as u32, 1), Kind::Whole), &mut colors);
+                        self.push(id, at, (x, y), ((c as u32, 1 << s), Kind::Whole), &mut colors);
                     }
                 }
             }
@@ -333,7 +383,7 @@ where
     /// samples `target`, shading the batch first when it is full or for another draw.
     #[inline(always)]
     fn push(&mut self, id: u32, at: [i64; 2], xy: (u32, u32), (target, kind): (Target, Kind), colors: &mut Colors<'_>) {
-        let (fragment, draw) = self.fragment(id, at, xy);
+        let (fragment, draw) = self.fragment(id, at, (xy, target.1));
         // Built only for the first fragment: a batch is several hundred bytes to copy.
         let b = match &mut self.batches[kind as usize] {
             Some(b) => b,
@@ -350,7 +400,7 @@ where
     /// The fragment of triangle `id` at sub-pixel point `at` of pixel `xy`, and its draw; the
     /// triangle is looked up unless its slot of the recent ones holds it.
     #[inline(always)]
-    fn fragment(&mut self, id: u32, at: [i64; 2], xy: (u32, u32)) -> (Fragment<S::Varyings>, u32) {
+    fn fragment(&mut self, id: u32, at: [i64; 2], (xy, coverage): ((u32, u32), u32)) -> (Fragment<S::Varyings>, u32) {
         let shows = |slot: &Option<Visible<'t, S::Varyings>>| slot.as_ref().is_some_and(|v| v.id == id);
         let slot = &mut self.recent[id as usize % RECENT];
         if !shows(slot) {
@@ -358,7 +408,7 @@ where
         }
         let v = slot.as_ref().expect("just looked up");
         let e = v.edges.map(|edge| edge.at(at[0], at[1]));
-        (fragment_at((v.tri, &v.attrs), e, xy), v.attrs.draw)
+        (fragment_at((v.tri, &v.attrs), e, xy, coverage), v.attrs.draw)
     }
 
     /// Shades the queued fragments and writes their colours.

@@ -63,21 +63,64 @@ const LANE_INDEX: [usize; LANES] = [0, 1, 2, 3];
 /// Lane groups per pixel at most: [`MAX_SAMPLES`] samples, [`LANES`] at a time.
 const MAX_GROUPS_PER_PIXEL: usize = MAX_SAMPLES / LANES;
 
-/// Calls `covered((x, y), e, sample)` for every sample of `tile` that `tri` covers, sample
-/// by sample, with the sample's edge values `e`.
+/// Calls `covered((x, y), e, s, sample)` for every sample `s` of `tile` that `tri` covers,
+/// sample by sample, with the sample's edge values `e`.
 #[inline]
 pub fn rasterize_samples(
     tri: &TriangleSetup,
     pattern: SamplePattern,
     tile: &mut Tile<'_>,
-    mut covered: impl FnMut((u32, u32), [i64; 3], PixelMut<'_>),
+    mut covered: impl FnMut((u32, u32), [i64; 3], usize, PixelMut<'_>),
 ) {
     if tile.samples == 1 {
-        return rasterize(tri, tile.rect, |x, y, e| covered((x, y), e, tile.sample_mut(x, y, 0)));
+        return rasterize(tri, tile.rect, |x, y, e| covered((x, y), e, 0, tile.sample_mut(x, y, 0)));
     }
     for (s, offset) in pattern.offsets().enumerate() {
         if let Some(at_sample) = sample_triangle(tri, offset) {
-            rasterize(&at_sample, tile.rect, |x, y, e| covered((x, y), e, tile.sample_mut(x, y, s)));
+            rasterize(&at_sample, tile.rect, |x, y, e| covered((x, y), e, s, tile.sample_mut(x, y, s)));
+        }
+    }
+}
+
+/// The edge values of a pixel's samples, and which of them a triangle covers.
+pub struct PixelCoverage<'a> {
+    /// At the pixel centre.
+    pub centre: [i64; 3],
+    /// At each sample, in pattern order.
+    pub samples: &'a [[i64; 3]],
+    /// The covered samples, bit `s` for sample `s`.
+    pub covered: u32,
+}
+
+/// Calls `covered((x, y), coverage, tile)` once for every pixel of `tile` where `tri` covers a
+/// sample. A sample's edge values are the centre's plus its offset through the edges'
+/// slopes: the integers [`rasterize_samples`] finds by moving the triangle.
+pub fn rasterize_pixels(
+    tri: &TriangleSetup,
+    pattern: SamplePattern,
+    tile: &mut Tile<'_>,
+    mut covered: impl FnMut((u32, u32), PixelCoverage<'_>, &mut Tile<'_>),
+) {
+    let Some(rect) = tri.bbox.intersect(tile.rect) else { return };
+    let edges = tri.edges();
+    let mut offsets = [[0; 3]; MAX_SAMPLES];
+    for (o, [x, y]) in offsets.iter_mut().zip(pattern.offsets()) {
+        *o = edges.map(|e| e.dx * i64::from(x) + e.dy * i64::from(y));
+    }
+    let offsets = &offsets[..pattern.count()];
+    let mut at = [[0; 3]; MAX_SAMPLES];
+    for y in rect.y0..rect.y1 {
+        for x in rect.x0..rect.x1 {
+            let centre = edges.map(|e| e.at(pixel_centre(i64::from(x)), pixel_centre(i64::from(y))));
+            let mut mask = 0;
+            for (s, offset) in offsets.iter().enumerate() {
+                at[s] = [0, 1, 2].map(|i| centre[i] + offset[i]);
+                let inside = edges.iter().zip(at[s]).all(|(edge, e)| edge.covers(e));
+                mask |= u32::from(inside) << s;
+            }
+            if mask != 0 {
+                covered((x, y), PixelCoverage { centre, samples: &at[..offsets.len()], covered: mask }, tile);
+            }
         }
     }
 }
@@ -116,7 +159,9 @@ pub fn resolve_sample_visibility(
     }
     // A sample's triangle differs from `tri` only in its vertices and box, so `tri`'s depths
     // and `1 / area` turn the sample's edge values into its depth.
-    rasterize_samples(tri, pattern, tile, |_, e, sample| fragment::resolve_visibility(tri, e, id, depth_mode, sample));
+    rasterize_samples(tri, pattern, tile, |_, e, _, sample| {
+        fragment::resolve_visibility(tri, e, id, depth_mode, sample)
+    });
 }
 
 /// [`resolve_sample_visibility`] over `rect` in `i32x4` lane groups, for a triangle small

@@ -110,6 +110,11 @@ pub struct Fragment<V> {
     pub depth: f32,
     /// Whether the triangle is counter-clockwise in window space.
     pub front_facing: bool,
+    /// The samples of the pixel the fragment colours, bit `s` for sample `s` (GLSL's
+    /// `gl_SampleMaskIn` after the depth test): 1 without multisampling; with MSAA the
+    /// pixel's samples that the triangle covers and that pass the depth test, for which the
+    /// shader runs once; with SSAA the one sample it runs for.
+    pub coverage: u32,
     /// Perspective-correct interpolated varyings.
     pub varyings: V,
 }

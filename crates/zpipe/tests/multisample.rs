@@ -4,11 +4,12 @@
 //!   two must give the same image, bit for bit.
 //! * Each sample keeps its own colour: the shared edge of two triangles of one surface leaves
 //!   no seam (GAMES101 assignment 2's "black edges"), while outer edges get partial coverage.
-//! * Forward shading (shaders that may discard) and deferred shading agree with MSAA too.
+//! * Forward shading (shaders that may discard) and deferred shading agree with MSAA too, and
+//!   both run the shader once per pixel and triangle, told the samples it colours.
 
 mod common;
 
-use std::sync::Arc;
+use std::sync::{Arc, Mutex};
 
 use common::at_raster;
 use glam::{DVec3, Vec3, Vec4};
@@ -123,6 +124,57 @@ fn forward_and_deferred_shading_agree_with_msaa() {
                 assert_eq!(deferred.sample_depth(x, y, s), forward.sample_depth(x, y, s), "({x}, {y}) sample {s}");
             }
         }
+    }
+}
+
+/// Colours every fragment white and notes, per pixel, how often it ran, the union of the
+/// samples its runs coloured and the sum of their counts.
+struct Census<const DISCARDS: bool> {
+    pixels: Mutex<Vec<(u32, u32, u32)>>,
+}
+
+impl<const D: bool> Shader for Census<D> {
+    type Vertex = Vec4;
+    type Varyings = ();
+    const DISCARDS: bool = D;
+
+    fn vertex(&self, position: &Vec4) -> ClipVertex<()> {
+        ClipVertex { position: *position, varyings: () }
+    }
+
+    fn fragment(&self, fragment: &Fragment<()>) -> Option<Vec3> {
+        let mut pixels = self.pixels.lock().expect("no test thread panicked");
+        let (runs, union, sum) = &mut pixels[(fragment.y * SIZE.0 + fragment.x) as usize];
+        (*runs, *union, *sum) = (*runs + 1, *union | fragment.coverage, *sum + fragment.coverage.count_ones());
+        Some(Vec3::ONE)
+    }
+}
+
+/// The white quad drawn by a census, and the census per pixel.
+fn census<const DISCARDS: bool>() -> (Framebuffer, Vec<(u32, u32, u32)>) {
+    let shader = Census::<DISCARDS> { pixels: Mutex::new(vec![(0, 0, 0); (SIZE.0 * SIZE.1) as usize]) };
+    let framebuffer = white_quad(&shader);
+    (framebuffer, shader.pixels.into_inner().expect("no test thread panicked"))
+}
+
+#[test]
+fn msaa_runs_the_shader_once_per_pixel_and_triangle_for_the_samples_it_covers() {
+    for (forward, (framebuffer, pixels)) in [(false, census::<false>()), (true, census::<true>())] {
+        let (mut runs, mut samples) = (0, 0);
+        for y in 0..SIZE.1 {
+            for x in 0..SIZE.0 {
+                let white = (0..4).filter(|&s| framebuffer.sample_color(x, y, s).x == 1.0);
+                let covered = white.fold(0u32, |mask, s| mask | 1 << s);
+                let (n, union, sum) = pixels[(y * SIZE.0 + x) as usize];
+                let at = format!("pixel ({x}, {y}), forward: {forward}");
+                // One run per triangle that shows, each for its own samples: at most the two
+                // of the shared diagonal, never one per sample.
+                assert!(n <= 2, "{at}: {n} shader runs");
+                assert_eq!((union, sum), (covered, covered.count_ones()), "{at}: runs colour each covered sample once");
+                (runs, samples) = (runs + n, samples + sum);
+            }
+        }
+        assert!(samples > 3 * runs, "forward: {forward}: {runs} runs for {samples} samples");
     }
 }
 

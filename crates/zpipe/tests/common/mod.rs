@@ -188,8 +188,9 @@ pub fn bit_difference(a: &Framebuffer, b: &Framebuffer) -> Option<String> {
     ))
 }
 
-/// Counts the fragments shaded at every pixel (the depth test must be off for this to count
-/// coverage). Fragments outside the image are counted separately: there must be none.
+/// Counts the samples shaded at every pixel, each run of the shader counting the samples in
+/// its coverage (the depth test must be off for this to count coverage). Fragments outside
+/// the image are counted separately: there must be none.
 #[derive(Debug)]
 pub struct CoverageCounter {
     width: u32,
@@ -226,7 +227,9 @@ impl Shader for CoverageCounter {
 
     fn fragment(&self, fragment: &Fragment<()>) -> Option<Vec3> {
         if fragment.x < self.width && fragment.y < self.height {
-            self.hits[(fragment.y * self.width + fragment.x) as usize].fetch_add(1, Ordering::Relaxed);
+            // One shader run colours the samples in its coverage: count those.
+            let samples = fragment.coverage.count_ones();
+            self.hits[(fragment.y * self.width + fragment.x) as usize].fetch_add(samples, Ordering::Relaxed);
         } else {
             self.outside.fetch_add(1, Ordering::Relaxed);
         }
