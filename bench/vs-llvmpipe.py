@@ -1,13 +1,18 @@
 #!/usr/bin/env python3
 """Time zpipe and Mesa llvmpipe on the same scene files, back to back, and print the ratios.
 
-Usage: bench/vs-llvmpipe.py [--rounds 5] [--frames 40] [--threads 2] [SCENE.toml ...]
+Usage: bench/vs-llvmpipe.py [--rounds 5] [--frames 40] [--threads 2] [--native] [SCENE.toml ...]
 
 Each round runs `zpipe render S --frames F --threads T --json` and then the shared llvmpipe
 reference (`../shared/reference/ref --scene S --frames F --threads T`) on every scene, so the
 two see the same machine load; the table gives the median over rounds of each run's median
 frame time. The machine is shared and noisy: read the ratio, not the absolute numbers.
+
+`--native` also times zpipe built for this CPU (`RUSTFLAGS="-C target-cpu=native"`, into
+target/native), as llvmpipe compiles its shaders for the CPU it runs on; the default build
+uses only the x86-64 baseline (SSE2).
 """
+import os
 import argparse
 import json
 import pathlib
@@ -18,6 +23,7 @@ import sys
 ROOT = pathlib.Path(__file__).resolve().parent.parent
 REF = ROOT.parent / "shared" / "reference" / "ref"
 ZPIPE = ROOT / "target" / "release" / "zpipe"
+NATIVE_DIR = ROOT / "target" / "native"
 DEFAULT_SCENES = ["games101", "bunny_1080p", "igea_1080p", "igea_2160p"]
 
 
@@ -25,9 +31,9 @@ def last_json_line(text):
     return json.loads([line for line in text.splitlines() if line.startswith("{")][-1])
 
 
-def time_zpipe(scene, frames, threads):
+def time_zpipe(binary, scene, frames, threads):
     out = subprocess.run(
-        [ZPIPE, "render", scene, "-o", "/dev/null", "--frames", str(frames), "--threads", str(threads), "--json"],
+        [binary, "render", scene, "-o", "/dev/null", "--frames", str(frames), "--threads", str(threads), "--json"],
         check=True, capture_output=True, text=True).stdout
     return last_json_line(out)["median_ms"]
 
@@ -44,21 +50,31 @@ def main():
     ap.add_argument("--rounds", type=int, default=5)
     ap.add_argument("--frames", type=int, default=40)
     ap.add_argument("--threads", type=int, default=2)
+    ap.add_argument("--native", action="store_true", help="also time a build for this CPU")
     a = ap.parse_args()
     scenes = a.scenes or [str(ROOT / "bench" / "scenes" / f"{s}.toml") for s in DEFAULT_SCENES]
-    subprocess.run(["cargo", "build", "--release", "-q"], check=True, cwd=ROOT)
-    times = {s: ([], []) for s in scenes}
+    subprocess.run(["cargo", "build", "--release", "-q", "-p", "zpipe-cli"], check=True, cwd=ROOT)
+    binaries = [ZPIPE]
+    if a.native:
+        env = {**os.environ, "RUSTFLAGS": "-C target-cpu=native"}
+        subprocess.run(["cargo", "build", "--release", "-q", "-p", "zpipe-cli", "--target-dir", NATIVE_DIR],
+                       check=True, cwd=ROOT, env=env)
+        binaries.append(NATIVE_DIR / "release" / "zpipe")
+    times = {s: [[] for _ in range(len(binaries) + 1)] for s in scenes}
     for r in range(a.rounds):
         for s in scenes:
-            times[s][0].append(time_zpipe(s, a.frames, a.threads))
-            times[s][1].append(time_llvmpipe(s, a.frames, a.threads))
+            for b, binary in enumerate(binaries):
+                times[s][b].append(time_zpipe(binary, s, a.frames, a.threads))
+            times[s][-1].append(time_llvmpipe(s, a.frames, a.threads))
         print(f"round {r + 1}/{a.rounds} done", file=sys.stderr)
-    print(f"| scene | zpipe ms | llvmpipe ms | ratio |  ({a.threads} threads, {a.frames} frames, "
+    native = " | zpipe native ms | ratio" if a.native else ""
+    print(f"| scene | zpipe ms | llvmpipe ms | ratio{native} |  ({a.threads} threads, {a.frames} frames, "
           f"median of {a.rounds} rounds)")
-    print("| --- | --- | --- | --- |")
+    print("| --- | --- | --- | --- |" + (" --- | --- |" if a.native else ""))
     for s in scenes:
-        z, l = (statistics.median(t) for t in times[s])
-        print(f"| {pathlib.Path(s).stem} | {z:.2f} | {l:.2f} | {z / l:.2f} |")
+        *z, l = (statistics.median(t) for t in times[s])
+        row = f"| {pathlib.Path(s).stem} | {z[0]:.2f} | {l:.2f} | {z[0] / l:.2f} |"
+        print(row + (f" {z[1]:.2f} | {z[1] / l:.2f} |" if a.native else ""))
 
 
 if __name__ == "__main__":

@@ -21,13 +21,12 @@ use rayon::prelude::*;
 use crate::Error;
 use crate::bin::{Bins, TileGrid};
 use crate::clip::{Classification, ClipVolume, classify, clip_triangle};
-use crate::fragment::Shadeable;
-use crate::framebuffer::{Framebuffer, PixelMut, Tile};
+use crate::framebuffer::{Framebuffer, Tile};
 pub use crate::pass::{Draw, Order, Pass, PassStats, SharedPositions, TriangleRef, VertexBuffer};
-use crate::samples::{SamplePattern, Viewport};
-use crate::setup::{Interpolants, SetUp, Source, TriangleSetup, positive_order, setup_mesh_triangle, setup_polygon};
+use crate::samples::Viewport;
+use crate::setup::{Interpolants, SetUp, Source, positive_order, setup_mesh_triangle, setup_polygon};
 use crate::shader::{ClipVertex, Shader, Varyings};
-use crate::state::{Antialias, Clear, CullMode, DepthMode, DepthTest};
+use crate::state::{Antialias, Clear, CullMode, DepthTest};
 use crate::vertex::{Screen, Shaded, ShadedVertices};
 use crate::{fragment, raster, raster_ref, vertex};
 
@@ -256,7 +255,8 @@ impl<V: Varyings> Pipeline<V> {
                                 raster::resolve_sample_visibility(tri, id, depth, pattern, &mut tile);
                                 continue;
                             };
-                            shaded += shade_triangle(shader(attrs.draw), (tri, &attrs), sampling, depth, &mut tile);
+                            shaded +=
+                                fragment::shade_triangle(shader(attrs.draw), (tri, &attrs), sampling, depth, &mut tile);
                         }
                     }
                     if forward_shading {
@@ -279,7 +279,8 @@ impl<V: Varyings> Pipeline<V> {
                         for (s, offset) in pattern.offsets().enumerate() {
                             raster_ref::rasterize_sample(tri, offset, image, |x, y, e| {
                                 let sample = target.sample_mut(x, y, s);
-                                shaded += fragment_op(forward, tri, id, ((x, y), e, s), (depth, centred), sample);
+                                shaded +=
+                                    fragment::fragment_op(forward, tri, id, ((x, y), e, s), (depth, centred), sample);
                             });
                         }
                     }
@@ -357,53 +358,6 @@ fn prepare_tile(tile: &mut Tile<'_>, clear: Option<Clear>, antialias: Antialias,
     // otherwise samples that keep their colour, or get one of their own, need it stored.
     if forward || antialias == Antialias::Ssaa || clear.is_none() {
         tile.expand();
-    }
-}
-
-/// Forward shading of one triangle in `tile`: with MSAA once per pixel it covers, for the
-/// samples it covers, else (one sample, SSAA) once per sample, at the sample; returns the
-/// number of fragments shaded.
-fn shade_triangle<S: Shader>(
-    shader: &S,
-    triangle: Shadeable<'_, S::Varyings>,
-    (pattern, antialias): (SamplePattern, Antialias),
-    depth: DepthMode,
-    tile: &mut Tile<'_>,
-) -> u64 {
-    let (tri, mut shaded) = (triangle.0, 0);
-    if tile.samples > 1 && antialias == Antialias::Msaa {
-        raster::rasterize_pixels(tri, pattern, tile, |xy, pixel, tile| {
-            shaded += u64::from(fragment::shade_forward_pixel(shader, triangle, (xy, pixel), depth, tile));
-        });
-    } else {
-        raster::rasterize_samples(tri, pattern, tile, |xy, e, s, sample| {
-            shaded += u64::from(fragment::shade_forward(shader, triangle, (e, e), (xy, 1 << s), depth, sample));
-        });
-    }
-    shaded
-}
-
-/// What a covered sample `s` of pixel `xy`, with edge values `e`, does: shade now
-/// (`forward`, for shaders that may discard; at the pixel centre if `centred`, else at the
-/// sample) or record visibility; returns the number of fragments shaded.
-#[inline]
-fn fragment_op<S: Shader>(
-    forward: Option<(&S, &Interpolants<S::Varyings>)>,
-    tri: &TriangleSetup,
-    id: u32,
-    (xy, e, s): ((u32, u32), [i64; 3], usize),
-    (depth, centred): (DepthMode, bool),
-    pixel: PixelMut<'_>,
-) -> u64 {
-    match forward {
-        Some((shader, attrs)) => {
-            let at = if centred { fragment::centre_edges(tri, xy) } else { e };
-            u64::from(fragment::shade_forward(shader, (tri, attrs), (e, at), (xy, 1 << s), depth, pixel))
-        }
-        None => {
-            fragment::resolve_visibility(tri, e, id, depth, pixel);
-            0
-        }
     }
 }
 

@@ -129,7 +129,7 @@ pub fn rasterize_pixels(
 /// covers and whose depth passes `depth_mode`, stores `id` (and the depth, if written). The
 /// same result as [`rasterize_samples`] feeding [`fragment::resolve_visibility`], which it
 /// does itself for triangles too large for `i32` lanes and too small to fill them; the others
-/// go four samples at a time ([`resolve_lanes`]).
+/// go four samples at a time (`resolve_lanes`).
 pub fn resolve_sample_visibility(
     tri: &TriangleSetup,
     id: u32,

@@ -1,0 +1,299 @@
+//! Deferred shading: every pixel's visible triangles shaded once, in SIMD batches.
+//!
+//! In: a tile whose visibility pass is done (each sample holds the id of the triangle it
+//! shows). Out: the tile's colours. MSAA shades each pixel once per triangle its samples
+//! show, at the centre, and gives the colour to those samples; SSAA shades every sample.
+
+use glam::Vec3;
+use wide::bytemuck::cast;
+use wide::i32x4;
+
+use super::fragment_at;
+use crate::fixed::pixel_centre;
+use crate::framebuffer::{NO_TRIANGLE, Tile};
+use crate::samples::SamplePattern;
+use crate::setup::{Edge, Interpolants, TriangleSetup};
+use crate::shader::{Fragment, Shader, Varyings};
+use crate::shading::real::LANES;
+use crate::state::Antialias;
+
+/// The mask of the samples whose visibility in `ids` is `id`, four at a time.
+#[inline]
+fn samples_showing(ids: &[u32], id: u32) -> u32 {
+    let mut groups = ids.chunks_exact(ID_LANES);
+    let mut mask = 0;
+    for (g, group) in groups.by_ref().enumerate() {
+        let group = i32x4::from(cast::<[u32; ID_LANES], [i32; ID_LANES]>(group.try_into().expect("a lane group")));
+        mask |= (group.simd_eq(i32x4::splat(id as i32)).to_bitmask() as u32) << (ID_LANES * g);
+    }
+    let done = ids.len() - groups.remainder().len();
+    groups.remainder().iter().enumerate().fold(mask, |m, (s, &i)| m | u32::from(i == id) << (done + s))
+}
+
+/// Sample ids compared at once: an `i32x4`.
+const ID_LANES: usize = 4;
+
+/// The triangle a run of pixels shows, with what shading each of them needs.
+#[derive(Clone, Copy)]
+struct Visible<'t, V> {
+    id: u32,
+    tri: &'t TriangleSetup,
+    edges: [Edge; 3],
+    attrs: Interpolants<V>,
+}
+
+impl<'t, V: Varyings> Visible<'t, V> {
+    fn new(id: u32, (tri, attrs): (&'t TriangleSetup, Interpolants<V>)) -> Self {
+        Self { id, tri, edges: tri.edges(), attrs }
+    }
+}
+
+/// Fragments waiting to be shaded together: same draw, up to [`LANES`] of them, each with the
+/// pixel it is for and the samples of that pixel it colours.
+struct Batch<V> {
+    draw: u32,
+    fragments: [Fragment<V>; LANES],
+    targets: [Target; LANES],
+    len: usize,
+}
+
+/// What a fragment's target is: a whole pixel or a single sample, or some samples of a pixel.
+/// Also the index of the batch that collects such fragments.
+#[derive(Clone, Copy, PartialEq, Eq)]
+enum Kind {
+    Whole = 0,
+    Part = 1,
+}
+
+/// Where a fragment's colour goes: the pixel's offset in the tile and the mask of its
+/// samples, or one sample's colour index and its bit (in `u32`s, so that a target is as small
+/// as a `usize`).
+type Target = (u32, u32);
+
+impl<V: Varyings> Batch<V> {
+    /// Shades the queued fragments with `shader` and writes their colours; returns how many.
+    #[inline]
+    fn flush<S: Shader<Varyings = V>>(&mut self, shader: &S, colors: &mut Colors<'_>, kind: Kind) -> u64 {
+        let mut shaded = [Vec3::ZERO; LANES];
+        shader.fragments(&self.fragments[..self.len], &mut shaded[..self.len]);
+        self.targets[..self.len].iter().zip(&shaded).for_each(|(&t, &c)| colors.write(t, c, kind));
+        std::mem::take(&mut self.len) as u64
+    }
+}
+
+/// Where the colours of a tile's fragments go.
+struct Colors<'a> {
+    color: &'a mut [Vec3],
+    /// Colours per sample plane when targets are pixels; 0 when they are single samples.
+    plane: usize,
+    /// The mask of all samples of a pixel (0 when targets are samples): a pixel whose samples
+    /// all get one colour is stored once and marked uniform.
+    all: u32,
+    uniform: &'a mut [bool],
+}
+
+impl Colors<'_> {
+    /// Colours that go to single samples.
+    fn single(color: &mut [Vec3]) -> Colors<'_> {
+        Colors { color, plane: 0, all: 0, uniform: &mut [] }
+    }
+
+    /// Writes `c` to the samples in `mask` of the pixel at `offset` (or to the sample at
+    /// `offset`), a target of `kind`.
+    #[inline(always)]
+    fn write(&mut self, (offset, mask): Target, c: Vec3, kind: Kind) {
+        let offset = offset as usize;
+        if self.plane == 0 {
+            self.color[offset] = c;
+            return;
+        }
+        if kind == Kind::Whole {
+            debug_assert_eq!(mask, self.all);
+            (self.color[offset], self.uniform[offset]) = (c, true);
+            return;
+        }
+        // Every sample slot is stored, those outside the mask into the slot of the lowest
+        // sample in it (which gets `c` anyway): no branch per sample.
+        self.uniform[offset] = false;
+        let home = mask.trailing_zeros() as usize * self.plane + offset;
+        for s in 0..self.all.count_ones() as usize {
+            self.color[if mask >> s & 1 == 1 { s * self.plane + offset } else { home }] = c;
+        }
+    }
+}
+
+/// Deferred shading of one tile: every sample that shows a triangle gets the colour of that
+/// triangle's fragment there; every other sample gets `background`, or keeps its colour when
+/// there is none. A multisampled tile shaded per sample (SSAA), or without a background,
+/// must be [`Tile::expand`]ed first. `triangle` finds a triangle and its interpolants by visibility id and
+/// `shader` a draw's shader. Returns the number of fragments shaded.
+pub fn shade_tile<'t, S: Shader + 't>(
+    tile: &mut Tile<'_>,
+    triangle: impl Fn(u32) -> (&'t TriangleSetup, Interpolants<S::Varyings>),
+    shader: impl Fn(u32) -> &'t S,
+    background: Option<Vec3>,
+    (pattern, antialias): (SamplePattern, Antialias),
+) -> u64 {
+    let mut shading = Shading { triangle, shader, batches: [None, None], recent: [None; RECENT], shaded: 0 };
+    let msaa = antialias == Antialias::Msaa;
+    match tile.samples {
+        2 if msaa => shading.pixels::<2>(tile, background),
+        4 if msaa => shading.pixels::<4>(tile, background),
+        8 if msaa => shading.pixels::<8>(tile, background),
+        16 if msaa => shading.pixels::<16>(tile, background),
+        _ => {
+            for (s, offset) in pattern.offsets().enumerate() {
+                shading.samples(tile, s, offset.map(i64::from), background);
+            }
+        }
+    }
+    shading.shaded
+}
+
+/// How many looked-up triangles deferred shading keeps (a power of two).
+const RECENT: usize = 64;
+
+/// The state of deferred shading across a tile.
+struct Shading<'t, V, T, D> {
+    triangle: T,
+    shader: D,
+    /// Fragments for whole pixels (or single samples), and for some samples of a pixel:
+    /// apart, so that writing a batch's colours does not branch on which each is.
+    batches: [Option<Batch<V>>; 2],
+    /// Triangles shaded lately, each in slot `id mod RECENT`. Neighbouring pixels mostly show
+    /// the same triangle, pixels along an edge (with multisampling) the same two, and the
+    /// next row the same few as this one: each is looked up about once per tile.
+    recent: [Option<Visible<'t, V>>; RECENT],
+    shaded: u64,
+}
+
+impl<'t, S: Shader + 't, T, D> Shading<'t, S::Varyings, T, D>
+where
+    T: Fn(u32) -> (&'t TriangleSetup, Interpolants<S::Varyings>),
+    D: Fn(u32) -> &'t S,
+{
+    /// Sample `s` of every pixel, shaded at its own position `offset` from the centre.
+    fn samples(&mut self, tile: &mut Tile<'_>, s: usize, offset: [i64; 2], background: Option<Vec3>) {
+        let (rect, size, samples) = (tile.rect, tile.size as usize, tile.samples);
+        let plane = s * tile.plane_len();
+        let mut colors = Colors::single(tile.color);
+        for y in rect.y0..rect.y1 {
+            let row = (y - rect.y0) as usize * size;
+            for x in rect.x0..rect.x1 {
+                let pixel = row + (x - rect.x0) as usize;
+                let c = plane + pixel;
+                match tile.visibility[pixel * samples + s] {
+                    NO_TRIANGLE => background.into_iter().for_each(|b| colors.color[c] = b),
+                    id => {
+                        let at = [pixel_centre(i64::from(x)) + offset[0], pixel_centre(i64::from(y)) + offset[1]];
+                        self.push(id, at, (x, y), ((c as u32, 1 << s), Kind::Whole), &mut colors);
+                    }
+                }
+            }
+        }
+        self.flush(&mut colors);
+    }
+
+    /// Every pixel of a multisampled tile, shaded once at its centre for each triangle its
+    /// samples show.
+    fn pixels<const N: usize>(&mut self, tile: &mut Tile<'_>, background: Option<Vec3>) {
+        debug_assert_eq!(tile.samples, N);
+        let (rect, size) = (tile.rect, tile.size as usize);
+        let all = (1u32 << N) - 1;
+        let plane = tile.plane_len();
+        let mut colors = Colors { color: tile.color, plane, all, uniform: tile.uniform };
+        let visibility = &*tile.visibility;
+        let width = (rect.x1 - rect.x0) as usize;
+        for y in rect.y0..rect.y1 {
+            let row = (y - rect.y0) as usize * size;
+            let (pixels, _) = visibility[row * N..][..width * N].as_chunks::<N>();
+            for ((x, ids), offset) in (rect.x0..).zip(pixels).zip(row..) {
+                // Mostly one triangle (or none) in all samples.
+                if samples_showing(ids, ids[0]) == all {
+                    self.shade((ids[0], (x, y)), ((offset as u32, all), Kind::Whole), background, &mut colors);
+                } else {
+                    self.shade_mixed(ids, (x, y), offset as u32, background, &mut colors);
+                }
+            }
+        }
+        self.flush(&mut colors);
+    }
+
+    /// Shades the samples `target` of pixel `xy` with triangle `id`, or `background`.
+    #[inline(always)]
+    fn shade(
+        &mut self,
+        (id, xy): (u32, (u32, u32)),
+        target: (Target, Kind),
+        background: Option<Vec3>,
+        colors: &mut Colors<'_>,
+    ) {
+        if id != NO_TRIANGLE {
+            let centre = [pixel_centre(i64::from(xy.0)), pixel_centre(i64::from(xy.1))];
+            self.push(id, centre, xy, target, colors);
+        } else if let Some(background) = background {
+            colors.write(target.0, background, target.1);
+        }
+    }
+
+    /// A pixel whose samples show several triangles: each is shaded once, for the samples
+    /// that show it. Out of line, to keep the loop over the other pixels small.
+    #[inline(never)]
+    fn shade_mixed<const N: usize>(
+        &mut self,
+        ids: &[u32; N],
+        xy: (u32, u32),
+        offset: u32,
+        background: Option<Vec3>,
+        colors: &mut Colors<'_>,
+    ) {
+        let mut todo = (1u32 << N) - 1;
+        while todo != 0 {
+            let id = ids[todo.trailing_zeros() as usize];
+            let mask = samples_showing(ids, id);
+            todo &= !mask;
+            self.shade((id, xy), ((offset, mask), Kind::Part), background, colors);
+        }
+    }
+
+    /// Queues the fragment of triangle `id` at sub-pixel point `at` of pixel `xy` for the
+    /// samples `target`, shading the batch first when it is full or for another draw.
+    #[inline(always)]
+    fn push(&mut self, id: u32, at: [i64; 2], xy: (u32, u32), (target, kind): (Target, Kind), colors: &mut Colors<'_>) {
+        let (fragment, draw) = self.fragment(id, at, (xy, target.1));
+        // Built only for the first fragment: a batch is several hundred bytes to copy.
+        let b = match &mut self.batches[kind as usize] {
+            Some(b) => b,
+            batch => batch.insert(Batch { draw, fragments: [fragment; LANES], targets: [(0, 0); LANES], len: 0 }),
+        };
+        if b.draw != draw || b.len == LANES {
+            self.shaded += b.flush((self.shader)(b.draw), colors, kind);
+            b.draw = draw;
+        }
+        (b.fragments[b.len], b.targets[b.len]) = (fragment, target);
+        b.len += 1;
+    }
+
+    /// The fragment of triangle `id` at sub-pixel point `at` of pixel `xy`, and its draw; the
+    /// triangle is looked up unless its slot of the recent ones holds it.
+    #[inline(always)]
+    fn fragment(&mut self, id: u32, at: [i64; 2], (xy, coverage): ((u32, u32), u32)) -> (Fragment<S::Varyings>, u32) {
+        let shows = |slot: &Option<Visible<'t, S::Varyings>>| slot.as_ref().is_some_and(|v| v.id == id);
+        let slot = &mut self.recent[id as usize % RECENT];
+        if !shows(slot) {
+            *slot = Some(Visible::new(id, (self.triangle)(id)));
+        }
+        let v = slot.as_ref().expect("just looked up");
+        let e = v.edges.map(|edge| edge.at(at[0], at[1]));
+        (fragment_at((v.tri, &v.attrs), e, xy, coverage), v.attrs.draw)
+    }
+
+    /// Shades the queued fragments and writes their colours.
+    fn flush(&mut self, colors: &mut Colors<'_>) {
+        for (b, kind) in self.batches.iter_mut().zip([Kind::Whole, Kind::Part]) {
+            if let Some(b) = b.as_mut() {
+                self.shaded += b.flush((self.shader)(b.draw), colors, kind);
+            }
+        }
+    }
+}
