@@ -123,7 +123,7 @@ named!(NormalsMode { "auto" => Auto, "file" => File, "face" => Face, "smooth" =>
 named!(Encoding { "linear" => Linear, "srgb" => Srgb });
 named!(Antialias { "msaa" => Msaa, "ssaa" => Ssaa });
 named!(Orbit { "object" => Object, "camera" => Camera });
-named!(Filter { "nearest" => Nearest, "bilinear" => Bilinear, "trilinear" => Trilinear });
+named!(Filter { "nearest" => Nearest, "bilinear" => Bilinear, "trilinear" => Trilinear, "anisotropic" => Anisotropic });
 named!(Wrap { "repeat" => Repeat, "clamp" => Clamp, "mirror" => Mirror });
 
 /// The output image.

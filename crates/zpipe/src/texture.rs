@@ -33,7 +33,15 @@ pub enum Filter {
     /// Bilinear in the two mip levels around the level of detail, blended between them.
     #[default]
     Trilinear,
+    /// Trilinear probes spread along the pixel's longer axis in the texture, at most
+    /// [`MAX_ANISOTROPY`], at the level of detail of the shorter one: sharp at grazing angles,
+    /// where trilinear blurs.
+    Anisotropic,
 }
+
+/// The most trilinear probes an anisotropic sample takes (and the longest ratio between a
+/// pixel's two axes in the texture it follows), as common GPUs offer.
+pub const MAX_ANISOTROPY: u32 = 16;
 
 /// What happens to coordinates outside [0, 1].
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
@@ -83,6 +91,8 @@ impl Sampler {
     pub const BILINEAR: Self = Self { filter: Filter::Bilinear, wrap: Wrap::Repeat };
     /// Trilinear (mipmapped), repeating: the default.
     pub const TRILINEAR: Self = Self { filter: Filter::Trilinear, wrap: Wrap::Repeat };
+    /// Anisotropic (mipmapped, up to [`MAX_ANISOTROPY`] probes), repeating.
+    pub const ANISOTROPIC: Self = Self { filter: Filter::Anisotropic, wrap: Wrap::Repeat };
 
     /// The same sampler with another wrap mode.
     #[must_use]
@@ -283,14 +293,44 @@ impl Texture {
     }
 
     /// The colour at `uv` as `sampler` filters it; `duv` (the screen-space derivatives of
-    /// `uv`) chooses the mip levels for [`Filter::Trilinear`] and is ignored otherwise.
+    /// `uv`) chooses the mip levels for [`Filter::Trilinear`] and [`Filter::Anisotropic`]
+    /// and is ignored otherwise.
     #[must_use]
     pub fn sample(&self, sampler: Sampler, uv: Vec2, duv: [Vec2; 2]) -> Vec3 {
         match sampler.filter {
             Filter::Nearest => self.sample_level(0, sampler.wrap, uv, Filter::Nearest),
             Filter::Bilinear => self.sample_level(0, sampler.wrap, uv, Filter::Bilinear),
             Filter::Trilinear => self.sample_trilinear(sampler.wrap, uv, self.level_of_detail(duv)),
+            Filter::Anisotropic => self.sample_anisotropic(sampler.wrap, uv, duv),
         }
+    }
+
+    /// The pixel's footprint in the texture is a parallelogram with sides `∂uv/∂x` and
+    /// `∂uv/∂y`; trilinear filters it as a square as wide as its longer side. This takes
+    /// `n = ⌈r⌉` trilinear probes, `r = long / short` (at most [`MAX_ANISOTROPY`]), evenly
+    /// along the longer side, each at the level of detail of `long / r` — the shorter side,
+    /// unless `r` is capped — and averages them (the scheme of
+    /// `EXT_texture_filter_anisotropic`). One probe, trilinear exactly, where the footprint
+    /// is square or a derivative is not finite.
+    #[must_use]
+    pub fn sample_anisotropic(&self, wrap: Wrap, uv: Vec2, duv: [Vec2; 2]) -> Vec3 {
+        let size = Vec2::new(self.width() as f32, self.height() as f32);
+        let (x, y) = ((duv[0] * size).length(), (duv[1] * size).length());
+        let (long, short, axis) = if x >= y { (x, y, duv[0]) } else { (y, x, duv[1]) };
+        // Tested before the cap: `f32::min` would turn a NaN ratio into the cap.
+        let ratio = long / short;
+        if ratio.is_nan() || ratio <= 1.0 || !long.is_finite() {
+            return self.sample_trilinear(wrap, uv, self.level_of_detail(duv));
+        }
+        let ratio = ratio.min(MAX_ANISOTROPY as f32);
+        // The level follows the ratio, not the probe count, so it does not jump where the
+        // count does (those lines are curves across a plane, and would show as bands).
+        let (n, lod) = (ratio.ceil() as u32, (long / ratio).log2());
+        let sum = (0..n).fold(Vec3::ZERO, |sum, i| {
+            let offset = (i as f32 + 0.5) / n as f32 - 0.5;
+            sum + self.sample_trilinear(wrap, uv + axis * offset, lod)
+        });
+        sum / n as f32
     }
 
     /// Bilinear samples of the two levels around `lod`, blended linearly; level 0 when
@@ -315,7 +355,7 @@ impl Texture {
         let (x, y) = (uv.x * l.width as f32, (1.0 - uv.y) * l.height as f32);
         match filter {
             Filter::Nearest => l.nearest(wrap, x, y),
-            Filter::Bilinear | Filter::Trilinear => l.bilinear(wrap, x, y),
+            Filter::Bilinear | Filter::Trilinear | Filter::Anisotropic => l.bilinear(wrap, x, y),
         }
     }
 }

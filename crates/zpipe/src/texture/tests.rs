@@ -169,3 +169,38 @@ fn empty_oversized_and_short_textures_are_refused() {
     let short = Texture::from_rgb8(2, 1, &[1, 2, 3], Encoding::Linear);
     assert_eq!(short, Err(TextureError::DataLength { width: 2, height: 1, expected: 6, got: 3 }));
 }
+
+/// `n × n` texels in vertical stripes one texel wide: white in even columns, black in odd.
+fn stripes(n: u32) -> Texture {
+    let texels = (0..n * n).map(|i| if (i % n).is_multiple_of(2) { Vec3::ONE } else { Vec3::ZERO }).collect();
+    Texture::new(n, n, texels).unwrap()
+}
+
+#[test]
+fn anisotropic_filtering_is_sharp_across_a_footprint_that_trilinear_blurs() {
+    let t = stripes(64);
+    // A white column's centre, with a footprint a quarter texel across the stripes and eight
+    // texels along them: trilinear takes the level of the long side (8 × 8 texels, grey).
+    let uv = Vec2::new(10.5 / 64.0, 0.5);
+    let duv = [Vec2::new(0.25 / 64.0, 0.0), Vec2::new(0.0, 8.0 / 64.0)];
+    let trilinear = t.sample(Sampler::TRILINEAR, uv, duv);
+    let anisotropic = t.sample(Sampler::ANISOTROPIC, uv, duv);
+    assert!((trilinear - Vec3::splat(0.5)).abs().max_element() < 1e-6, "trilinear {trilinear}");
+    assert!((anisotropic - Vec3::ONE).abs().max_element() < 1e-6, "anisotropic {anisotropic}");
+    // The same footprint turned across the stripes averages them, as it should.
+    let across = [Vec2::new(8.0 / 64.0, 0.0), Vec2::new(0.0, 0.25 / 64.0)];
+    let grey = t.sample(Sampler::ANISOTROPIC, uv, across);
+    assert!((grey - Vec3::splat(0.5)).abs().max_element() < 0.05, "across the stripes {grey}");
+}
+
+#[test]
+fn anisotropic_is_trilinear_for_square_or_broken_footprints() {
+    let t = checker(16);
+    let uv = Vec2::new(0.3, 0.6);
+    let square = [Vec2::new(2.0 / 16.0, 0.0), Vec2::new(0.0, 2.0 / 16.0)];
+    assert_eq!(t.sample(Sampler::ANISOTROPIC, uv, square), t.sample(Sampler::TRILINEAR, uv, square));
+    for broken in [NO_DERIVATIVES, [Vec2::splat(f32::NAN), Vec2::X], [Vec2::splat(f32::INFINITY), Vec2::ZERO]] {
+        let c = t.sample(Sampler::ANISOTROPIC, uv, broken);
+        assert_eq!(c, t.sample(Sampler::TRILINEAR, uv, broken), "{broken:?}");
+    }
+}
