@@ -45,6 +45,8 @@ from textured_scene import SceneError, read_scene  # noqa: E402
 GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_TEXTURE_WRAP_T = 0x0DE1, 0x2802, 0x2803
 GL_WRAP = {"repeat": 0x2901, "clamp": 0x812F, "mirror": 0x8370}
 MAX_LIGHTS = 16
+# zpipe's MAX_ANISOTROPY.
+MAX_ANISOTROPY = 16.0
 # How mip levels are chosen (see the docstring), in the order of the shader's lod_mode.
 LOD_MODES = ("quad", "grad", "exact")
 
@@ -153,9 +155,11 @@ def upload(ctx, texture, wrap_call):
     texels = np.ascontiguousarray(texture.texels[::-1], dtype="f4")
     height, width = texels.shape[:2]
     tex = ctx.texture((width, height), 3, texels.tobytes(), dtype="f4")
-    if texture.filter == "trilinear":
+    if texture.filter in ("trilinear", "anisotropic"):
         tex.build_mipmaps()
         tex.filter = (moderngl.LINEAR_MIPMAP_LINEAR, moderngl.LINEAR)
+        if texture.filter == "anisotropic":
+            tex.anisotropy = MAX_ANISOTROPY
     elif texture.filter == "bilinear":
         tex.filter = (moderngl.LINEAR, moderngl.LINEAR)
     else:

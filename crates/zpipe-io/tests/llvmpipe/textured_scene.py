@@ -283,7 +283,7 @@ def read_texture(where, path, encoding, filter_, wrap):
 
 def material(m, shader, base_dir):
     texture = m.read("texture", None, string)
-    filter_ = m.read("filter", "trilinear", choice, ("nearest", "bilinear", "trilinear"))
+    filter_ = m.read("filter", "trilinear", choice, ("nearest", "bilinear", "trilinear", "anisotropic"))
     wrap = m.read("wrap", "repeat", choice, ("repeat", "clamp", "mirror"))
     encoding = m.read("texture_encoding", "linear", choice, ("linear", "srgb"))
     if shader == "texture" and texture is None:
