@@ -133,14 +133,9 @@ impl<S: Surface> Shader for PerPixel<S> {
     /// Eight pixels at a time; the same bits as [`PerPixel::fragment`] per pixel.
     fn fragments(&self, fragments: &[Fragment<SurfacePoint>], colors: &mut [Vec3]) {
         for (batch, out) in fragments.chunks(LANES).zip(colors.chunks_mut(LANES)) {
-            let mut positions = [Vec3::ZERO; LANES];
-            let mut normals = [Vec3::ZERO; LANES];
-            for (i, f) in batch.iter().enumerate() {
-                (positions[i], normals[i]) = (f.varyings.position, f.varyings.normal);
-            }
-            let (p, n) = (V3::<f32x8>::gather(&positions), V3::<f32x8>::gather(&normals).normalize());
-            let shaded = self.surface.shade(p, n).saturate();
-            out.iter_mut().enumerate().for_each(|(i, c)| *c = shaded.lane(i));
+            let p = V3::<f32x8>::gather(batch, |f| f.varyings.position);
+            let n = V3::<f32x8>::gather(batch, |f| f.varyings.normal).normalize();
+            self.surface.shade(p, n).saturate().scatter(out);
         }
     }
 }

@@ -255,23 +255,27 @@ impl From<V3<f32>> for glam::Vec3 {
 }
 
 impl V3<f32x8> {
-    /// Eight vectors into one of eight lanes (missing ones are zero).
+    /// The vectors `f(item)` of up to eight items into one of eight lanes (missing ones are
+    /// zero), read straight from the items.
     #[inline]
     #[must_use]
-    pub fn gather(v: &[glam::Vec3]) -> Self {
-        let lane = |f: fn(&glam::Vec3) -> f32| {
-            let mut a = [0.0; LANES];
-            a.iter_mut().zip(v).for_each(|(a, v)| *a = f(v));
-            f32x8::from(a)
-        };
-        Self { x: lane(|v| v.x), y: lane(|v| v.y), z: lane(|v| v.z) }
+    pub fn gather<T>(items: &[T], f: impl Fn(&T) -> glam::Vec3) -> Self {
+        let mut lanes = [[0.0; LANES]; 3];
+        for (i, item) in items.iter().take(LANES).enumerate() {
+            let v = f(item);
+            (lanes[0][i], lanes[1][i], lanes[2][i]) = (v.x, v.y, v.z);
+        }
+        let [x, y, z] = lanes.map(f32x8::from);
+        Self { x, y, z }
     }
 
-    /// Lane `i` as a vector.
+    /// The first `out.len()` lanes (at most eight) as vectors.
     #[inline]
-    #[must_use]
-    pub fn lane(&self, i: usize) -> glam::Vec3 {
-        glam::Vec3::new(self.x.as_array()[i], self.y.as_array()[i], self.z.as_array()[i])
+    pub fn scatter(&self, out: &mut [glam::Vec3]) {
+        let (x, y, z) = (self.x.to_array(), self.y.to_array(), self.z.to_array());
+        for (i, c) in out.iter_mut().take(LANES).enumerate() {
+            *c = glam::Vec3::new(x[i], y[i], z[i]);
+        }
     }
 }
 

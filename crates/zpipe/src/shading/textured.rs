@@ -98,9 +98,8 @@ pub(super) fn lit_many(
         for (i, p) in batch.iter().enumerate() {
             (positions[i], normals[i], kds[i]) = inputs(p);
         }
-        let gather = V3::<f32x8>::gather;
-        let shaded = lighting.shade_with_kd(gather(&positions), gather(&normals), gather(&kds));
-        out.iter_mut().enumerate().for_each(|(i, c)| *c = shaded.lane(i));
+        let gather = |v: &[Vec3]| V3::<f32x8>::gather(v, |&v| v);
+        lighting.shade_with_kd(gather(&positions), gather(&normals), gather(&kds)).scatter(out);
     }
 }
 
