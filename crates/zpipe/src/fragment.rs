@@ -163,9 +163,10 @@ pub fn shade_triangle<S: Shader>(
     shaded
 }
 
-/// What a covered sample `s` of pixel `xy`, with edge values `e`, does: shade now
-/// (`forward`, for shaders that may discard; at the pixel centre if `centred`, else at the
-/// sample) or record visibility; returns the number of fragments shaded.
+/// What a covered sample `s` of pixel `xy`, with edge values `e`, does in the reference
+/// rasterizer, which goes sample by sample: shade now (`forward`, for shaders that may
+/// discard; at the pixel centre if `centred`, for MSAA, else at the sample) or record
+/// visibility; returns the number of fragments shaded.
 #[inline]
 pub fn fragment_op<S: Shader>(
     forward: Option<(&S, &Interpolants<S::Varyings>)>,
