@@ -93,8 +93,9 @@ pub struct PixelCoverage<'a> {
 }
 
 /// Calls `covered((x, y), coverage, tile)` once for every pixel of `tile` where `tri` covers a
-/// sample. A sample's edge values are the centre's plus its offset through the edges'
-/// slopes: the integers [`rasterize_samples`] finds by moving the triangle.
+/// sample. The centres' edge values are stepped as in [`rasterize`]; a sample's are the
+/// centre's plus its offset through the edges' slopes, set up once per triangle: the
+/// integers [`rasterize_samples`] finds by moving the triangle.
 pub fn rasterize_pixels(
     tri: &TriangleSetup,
     pattern: SamplePattern,
@@ -108,10 +109,14 @@ pub fn rasterize_pixels(
         *o = edges.map(|e| e.dx * i64::from(x) + e.dy * i64::from(y));
     }
     let offsets = &offsets[..pattern.count()];
+    let step_x = edges.map(|e| e.dx * SUBPIXEL_ONE);
+    let step_y = edges.map(|e| e.dy * SUBPIXEL_ONE);
+    let (cx, cy) = (pixel_centre(i64::from(rect.x0)), pixel_centre(i64::from(rect.y0)));
+    let mut row = edges.map(|e| e.at(cx, cy));
     let mut at = [[0; 3]; MAX_SAMPLES];
     for y in rect.y0..rect.y1 {
+        let mut centre = row;
         for x in rect.x0..rect.x1 {
-            let centre = edges.map(|e| e.at(pixel_centre(i64::from(x)), pixel_centre(i64::from(y))));
             let mut mask = 0;
             for (s, offset) in offsets.iter().enumerate() {
                 at[s] = [0, 1, 2].map(|i| centre[i] + offset[i]);
@@ -121,7 +126,9 @@ pub fn rasterize_pixels(
             if mask != 0 {
                 covered((x, y), PixelCoverage { centre, samples: &at[..offsets.len()], covered: mask }, tile);
             }
+            centre = [0, 1, 2].map(|i| centre[i] + step_x[i]);
         }
+        row = [0, 1, 2].map(|i| row[i] + step_y[i]);
     }
 }
 
