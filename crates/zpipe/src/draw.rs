@@ -24,11 +24,15 @@ use crate::clip::{Classification, ClipVolume, classify, clip_triangle};
 use crate::framebuffer::{Framebuffer, Tile};
 pub use crate::pass::{Draw, Order, Pass, PassStats, SharedPositions, TriangleRef, VertexBuffer};
 use crate::samples::Viewport;
-use crate::setup::{Interpolants, SetUp, Source, positive_order, setup_mesh_triangle, setup_polygon};
+use crate::setup::{SetUp, setup_mesh_triangle, setup_polygon};
 use crate::shader::{ClipVertex, Shader, Varyings};
 use crate::state::{Antialias, Clear, CullMode, DepthTest};
-use crate::vertex::{Screen, Shaded, ShadedVertices};
+use crate::vertex::{Screen, ShadedVertices};
 use crate::{fragment, raster, raster_ref, vertex};
+
+mod interpolants;
+
+use interpolants::{PREFETCH_MIN_TRIANGLES, gather_interpolants, prefetch_interpolants, shaded};
 
 /// Most triangles per unit of parallel triangle processing. Every tile walks every chunk's
 /// bins, so big meshes want few chunks.
@@ -218,6 +222,14 @@ impl<V: Varyings> Pipeline<V> {
             let (set_up, i) = (&chunks[(id >> ID_INDEX_BITS) as usize].set_up, (id & ID_INDEX_MASK) as usize);
             (&set_up.triangles[i], interpolants(set_up, i))
         };
+        let prefetching = chunks.iter().map(|c| c.set_up.sources.len()).sum::<usize>() >= PREFETCH_MIN_TRIANGLES;
+        let prefetch = |id: u32, stage| {
+            if let Some(chunk) = chunks.get((id >> ID_INDEX_BITS) as usize) {
+                let t = (id & ID_INDEX_MASK) as usize;
+                prefetch_interpolants(pass, |d| shaded(pass, &self.shaded, d), &chunk.set_up, (t, stage));
+            }
+        };
+        let prefetch = prefetching.then_some(prefetch);
         // Shaders that may discard are shaded as their fragments arrive, so each triangle
         // needs its interpolants first; the others only record visibility. So are passes
         // that test `EQUAL`: they draw over what is there, with no visibility of their own.
@@ -262,7 +274,7 @@ impl<V: Varyings> Pipeline<V> {
                     if forward_shading {
                         return shaded;
                     }
-                    fragment::shade_tile(&mut tile, triangle, shader, background, sampling)
+                    fragment::shade_tile(&mut tile, (triangle, prefetch), shader, background, sampling)
                 })
                 .sum(),
             Rasterizer::Reference => {
@@ -290,38 +302,9 @@ impl<V: Varyings> Pipeline<V> {
                 }
                 target
                     .tiles_mut()
-                    .map(|mut tile| fragment::shade_tile(&mut tile, triangle, shader, background, sampling))
+                    .map(|mut tile| fragment::shade_tile(&mut tile, (triangle, prefetch), shader, background, sampling))
                     .sum()
             }
-        }
-    }
-}
-
-/// Where draw `draw`'s shaded vertices are, given what the vertex stage stored.
-fn shaded<'a, S: Shader>(pass: &Pass<'a, S>, stored: &'a [ShadedVertices<S::Varyings>], draw: u32) -> Shaded<'a, S> {
-    let d = &pass.draws[draw as usize];
-    let out = &stored[draw as usize];
-    let stored = vertex::worth_storing(d.vertices.len(), d.triangles.len()).then_some(out);
-    let shared = d.shared.map(|shared| (shared, &out.shared_screen[..]));
-    Shaded { shader: d.shader, vertices: d.vertices, stored, shared }
-}
-
-/// The interpolants of set-up triangle `t`: stored with it, or gathered from the shaded
-/// vertices of the mesh triangle it is.
-fn gather_interpolants<'a, S: Shader + 'a>(
-    pass: &Pass<'_, S>,
-    shaded: impl Fn(u32) -> Shaded<'a, S>,
-    set_up: &SetUp<S::Varyings>,
-    t: usize,
-) -> Interpolants<S::Varyings> {
-    match set_up.sources[t] {
-        Source::Stored(i) => set_up.interpolants[i as usize],
-        Source::Mesh { draw, triangle, front_facing } => {
-            let vertices = shaded(draw);
-            let indices = pass.draws[draw as usize].triangles[triangle as usize].map(|i| i as usize);
-            let [a, b, c] = positive_order(indices, front_facing);
-            let [a, b, c] = [vertices.interpolated(a), vertices.interpolated(b), vertices.interpolated(c)];
-            Interpolants { inv_w: [a.0, b.0, c.0], varyings: [a.1, b.1, c.1], front_facing, draw }
         }
     }
 }

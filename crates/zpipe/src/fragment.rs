@@ -19,7 +19,7 @@
 
 mod deferred;
 
-pub use deferred::shade_tile;
+pub use deferred::{Prefetch, shade_tile};
 
 use crate::fixed::pixel_centre;
 use crate::framebuffer::{PixelMut, Tile};

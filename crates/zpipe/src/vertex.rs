@@ -11,6 +11,7 @@
 //! vertex as it assembles the triangle, and fragment shading shades again the vertices of
 //! the triangles a pixel shows. The shader is a pure function, so both give the same bits.
 
+use prefetch_index::prefetch_index;
 use rayon::prelude::*;
 
 use crate::clip::ClipVolume;
@@ -132,6 +133,18 @@ impl<S: Shader> Shaded<'_, S> {
         match self.stored {
             Some(stored) => stored.screen[i],
             None => ScreenVertex::new(self.shader.vertex(&self.vertices[i]).position, volume, viewport.rect),
+        }
+    }
+
+    /// Starts loading what [`Shaded::interpolated`] reads of vertex `i`.
+    #[inline]
+    pub fn prefetch(&self, i: usize) {
+        match self.stored {
+            Some(stored) => {
+                prefetch_index(&stored.screen, i);
+                prefetch_index(&stored.clip, i);
+            }
+            None => prefetch_index(self.vertices, i),
         }
     }
 

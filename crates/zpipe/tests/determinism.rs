@@ -223,6 +223,33 @@ fn clipped_and_tiny_triangles_draw_the_same_for_every_thread_count_and_tile_size
     }
 }
 
+/// Set-up triangles from which deferred shading prefetches rows ahead
+/// (`PREFETCH_MIN_TRIANGLES` in zpipe's draw.rs).
+const PREFETCHING_FROM: usize = 16_384;
+
+/// A pile big enough that shading prefetches each triangle's data rows ahead (which reads
+/// visibility ids beyond the row being shaded): the same image whatever the threads, tiles
+/// and rasterizer, with one sample and with four.
+#[test]
+fn a_pile_big_enough_to_prefetch_draws_the_same_for_every_thread_count_and_tile_size() {
+    let pile = Object::new(Arc::new(pile_and_dust(24_000, 0, 13)));
+    for samples in [1, 4] {
+        let scene = scene(pile.clone(), |s| s.image.samples = samples);
+        let mut renderer = SceneRenderer::new(&scene).expect("a valid scene");
+        renderer.render();
+        let set_up = renderer.stats().set_up;
+        assert!(set_up >= PREFETCHING_FROM, "only {set_up} triangles set up");
+        let reference = render(&scene, 1, Rasterizer::Reference, 64);
+        let background = renderer.background_rgb8();
+        assert_draws_something(&reference, background, "big pile");
+        for (threads, tile_size) in [(1, 64), (2, 8), (7, 256), (2, 1024)] {
+            let tiled = render(&scene, threads, Rasterizer::Tiled, tile_size);
+            let context = format!("big pile, {samples} sample(s), {threads} thread(s), tiles of {tile_size}");
+            assert_same_frame(&reference, &tiled, &context);
+        }
+    }
+}
+
 /// The renderer keeps its buffers from frame to frame; nothing of one frame may leak into the
 /// next.
 #[test]

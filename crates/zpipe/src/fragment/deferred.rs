@@ -129,12 +129,15 @@ impl Colors<'_> {
 /// `shader` a draw's shader. Returns the number of fragments shaded.
 pub fn shade_tile<'t, S: Shader + 't>(
     tile: &mut Tile<'_>,
-    triangle: impl Fn(u32) -> (&'t TriangleSetup, Interpolants<S::Varyings>),
+    (triangle, prefetch): (
+        impl Fn(u32) -> (&'t TriangleSetup, Interpolants<S::Varyings>),
+        Option<impl Fn(u32, Prefetch)>,
+    ),
     shader: impl Fn(u32) -> &'t S,
     background: Option<Vec3>,
     (pattern, antialias): (SamplePattern, Antialias),
 ) -> u64 {
-    let mut shading = Shading { triangle, shader, batches: [None, None], recent: [None; RECENT], shaded: 0 };
+    let mut shading = Shading { triangle, prefetch, shader, batches: [None, None], recent: [None; RECENT], shaded: 0 };
     let msaa = antialias == Antialias::Msaa;
     match tile.samples {
         2 if msaa => shading.pixels::<2>(tile, background),
@@ -150,12 +153,30 @@ pub fn shade_tile<'t, S: Shader + 't>(
     shading.shaded
 }
 
+/// A link of the chain of loads that finds a triangle's interpolants, to start early.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Prefetch {
+    /// Where the interpolants are.
+    Source,
+    /// The mesh triangle's vertex indices.
+    Indices,
+    /// The vertices.
+    Vertices,
+}
+
+impl Prefetch {
+    /// Nearest first: stage `k` runs `k + 1` rows ahead.
+    const STAGES: [Self; 3] = [Self::Vertices, Self::Indices, Self::Source];
+}
+
 /// How many looked-up triangles deferred shading keeps (a power of two).
 const RECENT: usize = 64;
 
 /// The state of deferred shading across a tile.
-struct Shading<'t, V, T, D> {
+struct Shading<'t, V, T, P, D> {
     triangle: T,
+    /// Starts the loads of a link of a triangle's chain; `None` when its data stays in cache.
+    prefetch: Option<P>,
     shader: D,
     /// Fragments for whole pixels (or single samples), and for some samples of a pixel:
     /// apart, so that writing a batch's colours does not branch on which each is.
@@ -167,9 +188,10 @@ struct Shading<'t, V, T, D> {
     shaded: u64,
 }
 
-impl<'t, S: Shader + 't, T, D> Shading<'t, S::Varyings, T, D>
+impl<'t, S: Shader + 't, T, P, D> Shading<'t, S::Varyings, T, P, D>
 where
     T: Fn(u32) -> (&'t TriangleSetup, Interpolants<S::Varyings>),
+    P: Fn(u32, Prefetch),
     D: Fn(u32) -> &'t S,
 {
     /// Sample `s` of every pixel, shaded at its own position `offset` from the centre.
@@ -177,8 +199,10 @@ where
         let (rect, size, samples) = (tile.rect, tile.size as usize, tile.samples);
         let plane = s * tile.plane_len();
         let mut colors = Colors::single(tile.color);
+        let width = (rect.x1 - rect.x0) as usize;
         for y in rect.y0..rect.y1 {
             let row = (y - rect.y0) as usize * size;
+            self.prefetch_rows(&tile.visibility[s..], (row, size, width), samples);
             for x in rect.x0..rect.x1 {
                 let pixel = row + (x - rect.x0) as usize;
                 let c = plane + pixel;
@@ -206,6 +230,7 @@ where
         let width = (rect.x1 - rect.x0) as usize;
         for y in rect.y0..rect.y1 {
             let row = (y - rect.y0) as usize * size;
+            self.prefetch_rows(visibility, (row, size, width), N);
             let (pixels, _) = visibility[row * N..][..width * N].as_chunks::<N>();
             for ((x, ids), offset) in (rect.x0..).zip(pixels).zip(row..) {
                 // Mostly one triangle (or none) in all samples.
@@ -217,6 +242,27 @@ where
             }
         }
         self.flush(&mut colors);
+    }
+
+    /// Starts loading the triangles that the rows `k + 1` below the pixel row at `row` show,
+    /// one more link of their chains for each nearer row `k`, so that a triangle's
+    /// interpolants are in cache when its first pixel is shaded: on a big mesh each visible
+    /// triangle covers a pixel or two, and its vertices are far apart in memory. `ids` holds
+    /// a visibility id every `stride` entries; rows are `size` pixels apart, `width` long.
+    #[inline(always)]
+    fn prefetch_rows(&self, ids: &[u32], (row, size, width): (usize, usize, usize), stride: usize) {
+        let Some(prefetch) = &self.prefetch else { return };
+        for (k, stage) in Prefetch::STAGES.into_iter().enumerate() {
+            let start = (row + (k + 1) * size) * stride;
+            let Some(ahead) = ids.get(start..start + width * stride) else { continue };
+            let mut last = NO_TRIANGLE;
+            for &id in ahead.iter().step_by(stride) {
+                if id != last && id != NO_TRIANGLE {
+                    prefetch(id, stage);
+                }
+                last = id;
+            }
+        }
     }
 
     /// Shades the samples `target` of pixel `xy` with triangle `id`, or `background`.
