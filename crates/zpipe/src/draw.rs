@@ -131,9 +131,13 @@ impl<V: Varyings> Pipeline<V> {
             Order::Submission => pass.draws.iter().map(|d| d.triangles.len()).sum(),
             Order::Explicit(refs) => refs.len(),
         };
-        let chunks = &self.chunks[..self.active_chunks];
-        stats.set_up = chunks.iter().map(|c| c.set_up.len()).sum();
-        stats.binned = chunks.iter().map(|c| c.bins.len()).sum();
+        stats.set_up = self.set_up_count();
+        stats.binned = self.chunks[..self.active_chunks].iter().map(|c| c.bins.len()).sum();
+    }
+
+    /// Triangles set up in the pass just run, over all chunks.
+    fn set_up_count(&self) -> usize {
+        self.chunks[..self.active_chunks].iter().map(|c| c.set_up.len()).sum()
     }
 
     /// Stage 1: shade and project every vertex of every draw once.
@@ -222,7 +226,7 @@ impl<V: Varyings> Pipeline<V> {
             let (set_up, i) = (&chunks[(id >> ID_INDEX_BITS) as usize].set_up, (id & ID_INDEX_MASK) as usize);
             (&set_up.triangles[i], interpolants(set_up, i))
         };
-        let prefetching = chunks.iter().map(|c| c.set_up.sources.len()).sum::<usize>() >= PREFETCH_MIN_TRIANGLES;
+        let prefetching = self.set_up_count() >= PREFETCH_MIN_TRIANGLES;
         let prefetch = |id: u32, stage| {
             if let Some(chunk) = chunks.get((id >> ID_INDEX_BITS) as usize) {
                 let t = (id & ID_INDEX_MASK) as usize;

@@ -70,7 +70,10 @@ pub(super) fn prefetch_interpolants<'a, S: Shader + 'a>(
             let triangles = pass.draws[draw as usize].triangles;
             match stage {
                 Prefetch::Indices => prefetch_index(triangles, triangle as usize),
-                _ => triangles[triangle as usize].into_iter().for_each(|i| shaded(draw).prefetch(i as usize)),
+                _ => {
+                    let vertices = shaded(draw);
+                    triangles[triangle as usize].into_iter().for_each(|i| vertices.prefetch(i as usize));
+                }
             }
         }
         None => {}

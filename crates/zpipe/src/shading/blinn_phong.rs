@@ -5,7 +5,7 @@
 use glam::Vec3;
 
 use super::Surface;
-use super::real::{Real, V3, pow_uniform};
+use super::real::{PowUniform, Real, V3};
 
 /// A point light: radiant intensity `I`, falling off as `I / r²`.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -126,7 +126,7 @@ impl BlinnPhong {
         let m = &self.material;
         let ambient = V3::splat(m.ka * self.ambient);
         let mut color = if self.ambient_per_light { V3::splat(Vec3::ZERO) } else { ambient };
-        let ks = V3::splat(m.ks);
+        let (ks, specular) = (V3::splat(m.ks), PowUniform::new(m.shininess));
         let v = (V3::splat(self.viewer) - p).normalize();
         for light in &self.lights {
             let (l, received) = light.arriving(p);
@@ -135,7 +135,7 @@ impl BlinnPhong {
                 color = color + ambient;
             }
             color = color + (kd * received).scale(n.dot(l).max(R::splat(0.0)));
-            color = color + (ks * received).scale(pow_uniform(n.dot(h).max(R::splat(0.0)), m.shininess));
+            color = color + (ks * received).scale(specular.of(n.dot(h).max(R::splat(0.0))));
         }
         color
     }

@@ -179,21 +179,38 @@ pub fn pow<R: Real>(x: R, p: R) -> R {
     x.select_lt(R::splat(MIN_NORMAL), R::splat(0.0), value)
 }
 
-/// `x^p` as [`pow`] for one exponent `p > 0` in every lane, without evaluating it when every
+/// `x ↦ x^p` as [`pow`] for one exponent `p` in every lane, without evaluating it when every
 /// lane underflows to 0 (as `pow` would give): a sharp highlight (`p = 150`) is 0 wherever
 /// `x < 0.556`, over most of a surface, so most batches skip `log2` and `exp2`.
-#[inline]
-pub fn pow_uniform<R: Real>(x: R, p: f32) -> R {
-    // Below 2^(−127/p), p · log2 x < −127 exactly and below −126 as computed (its error is
-    // far under 1): `exp2` flushes it to 0. The factor keeps the bound below the true one
-    // despite `exp2`'s own error, for any `p`.
-    let underflow = exp2(UNDERFLOW_EXPONENT / p) * (1.0 - UNDERFLOW_MARGIN);
-    if p > 0.0 && x.all_lt(underflow) { R::splat(0.0) } else { pow(x, R::splat(p)) }
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PowUniform {
+    p: f32,
+    /// Every lane below this gives 0; −∞ (never) unless `p > 0`.
+    underflow: f32,
+}
+
+impl PowUniform {
+    /// The power `p`, with its underflow bound worked out once.
+    #[must_use]
+    pub fn new(p: f32) -> Self {
+        // Below 2^(−127/p), p · log2 x < −127 exactly and below −126 as computed (its error
+        // is far under 1): `exp2` flushes it to 0. The factor keeps the bound below the true
+        // one despite `exp2`'s own error, for any `p`.
+        let underflow =
+            if p > 0.0 { exp2(UNDERFLOW_EXPONENT / p) * (1.0 - UNDERFLOW_MARGIN) } else { f32::NEG_INFINITY };
+        Self { p, underflow }
+    }
+
+    /// `x^p`, for `x ≥ 0`.
+    #[inline]
+    pub fn of<R: Real>(self, x: R) -> R {
+        if x.all_lt(self.underflow) { R::splat(0.0) } else { pow(x, R::splat(self.p)) }
+    }
 }
 
 /// A result `2^y` with `y` below this is surely below the normal range.
 const UNDERFLOW_EXPONENT: f32 = -127.0;
-/// The relative safety margin of `pow_uniform`'s underflow bound: far above `exp2`'s error.
+/// The relative safety margin of [`PowUniform`]'s underflow bound: far above `exp2`'s error.
 const UNDERFLOW_MARGIN: f32 = 1.0 / 65536.0;
 
 /// A 3-vector of [`Real`]s: one point or direction, or eight of them.
@@ -343,21 +360,22 @@ mod tests {
     #[test]
     fn pow_uniform_has_the_bits_of_pow_even_where_it_skips() {
         for &p in &[0.5f32, 1.0, 5.0, 30.0, 150.0, 1000.0, 1e5] {
+            let pow_uniform = PowUniform::new(p);
             let edge = 2f64.powf(-126.0 / f64::from(p)) as f32;
             for k in -2000..=2000 {
                 let x = f32::from_bits(edge.to_bits().wrapping_add_signed(k * 16)).max(0.0);
                 let want = pow(x, p).to_bits();
-                assert_eq!(pow_uniform(x, p).to_bits(), want, "{x}^{p}");
-                let lanes = pow_uniform(f32x8::splat(x), p).to_array();
+                assert_eq!(pow_uniform.of(x).to_bits(), want, "{x}^{p}");
+                let lanes = pow_uniform.of(f32x8::splat(x)).to_array();
                 assert!(lanes.iter().all(|l| l.to_bits() == want), "{x}^{p} in lanes");
             }
         }
         let mixed = f32x8::from([0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.9, 1.0]);
-        let got = pow_uniform(mixed, 150.0).to_array();
+        let got = PowUniform::new(150.0).of(mixed).to_array();
         for (i, x) in mixed.to_array().into_iter().enumerate() {
             assert_eq!(got[i].to_bits(), pow(x, 150.0).to_bits(), "lane {i}");
         }
-        assert_eq!(pow_uniform(0.5f32, -1.0), pow(0.5, -1.0), "no skip for p ≤ 0");
+        assert_eq!(PowUniform::new(-1.0).of(0.5f32), pow(0.5, -1.0), "no skip for p ≤ 0");
     }
 
     #[test]
