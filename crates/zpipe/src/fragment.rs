@@ -33,21 +33,22 @@ use crate::state::{Antialias, DepthMode};
 pub type Shadeable<'a, V> = (&'a TriangleSetup, &'a Interpolants<V>);
 
 /// The fragment of a triangle at pixel `(x, y)`, whose edge values are `e`, for the samples
-/// `coverage`.
+/// `coverage`, as shader `S` sees it.
 #[inline]
-fn fragment_at<V: Varyings>(
-    (tri, attrs): Shadeable<'_, V>,
+fn fragment_at<S: Shader>(
+    (tri, attrs): Shadeable<'_, S::Varyings>,
     e: [i64; 3],
     (x, y): (u32, u32),
     coverage: u32,
-) -> Fragment<V> {
+) -> Fragment<S::Varyings> {
     let b = tri.barycentrics(e);
-    let mut varyings = V::interpolate(&attrs.varyings, attrs.perspective_weights(b));
-    if V::DERIVATIVES {
+    let mut varyings = S::Varyings::interpolate(&attrs.varyings, attrs.perspective_weights(b));
+    if S::Varyings::DERIVATIVES {
         let dw = attrs.perspective_weight_derivatives(b, tri.barycentric_gradients());
         varyings = varyings.with_derivatives(&attrs.varyings, dw);
     }
-    Fragment { x, y, depth: tri.depth_at(b), front_facing: attrs.front_facing, coverage, varyings }
+    let depth = if S::READS_DEPTH { tri.depth_at(b) } else { f32::NAN };
+    Fragment { x, y, depth, front_facing: attrs.front_facing, coverage, varyings }
 }
 
 /// The depth test: whether a fragment at `depth` is kept over `stored` (NaN never is).
@@ -88,7 +89,7 @@ pub fn shade_forward<S: Shader>(
     if !passes(depth_mode, depth, *pixel.depth) {
         return false;
     }
-    if let Some(color) = shader.fragment(&fragment_at(triangle, at, xy, coverage)) {
+    if let Some(color) = shader.fragment(&fragment_at::<S>(triangle, at, xy, coverage)) {
         *pixel.color = color;
         if depth_mode.write {
             *pixel.depth = depth;
@@ -122,7 +123,7 @@ pub fn shade_forward_pixel<S: Shader>(
     if passed == 0 {
         return false;
     }
-    if let Some(color) = shader.fragment(&fragment_at(triangle, centre, xy, passed)) {
+    if let Some(color) = shader.fragment(&fragment_at::<S>(triangle, centre, xy, passed)) {
         for s in (0..samples.len()).filter(|&s| passed >> s & 1 == 1) {
             let pixel = tile.sample_mut(xy.0, xy.1, s);
             *pixel.color = color;

@@ -140,6 +140,11 @@ pub trait Shader: Sync {
     /// ([`crate::VertexBuffer::with_shared_positions`]) are projected once for all of them.
     const POSITION_ONLY: bool = false;
 
+    /// Whether [`Shader::fragment`] reads [`Fragment::depth`]. A shader that does not should
+    /// say `false`: its fragments then skip interpolating depth (three products and a clamp
+    /// per pixel) and carry `NaN` instead. The depth test never uses this value.
+    const READS_DEPTH: bool = true;
+
     /// Fragment processing: the linear RGB colour of one fragment, or `None` to discard it
     /// (no colour and no depth are written).
     fn fragment(&self, fragment: &Fragment<Self::Varyings>) -> Option<Vec3>;

@@ -331,7 +331,7 @@ where
         }
         let v = slot.as_ref().expect("just looked up");
         let e = v.edges.map(|edge| edge.at(at[0], at[1]));
-        (fragment_at((v.tri, &v.attrs), e, xy, coverage), v.attrs.draw)
+        (fragment_at::<S>((v.tri, &v.attrs), e, xy, coverage), v.attrs.draw)
     }
 
     /// Shades the queued fragments and writes their colours.

@@ -113,6 +113,7 @@ impl<S: Surface> Shader for PerPixel<S> {
     const DISCARDS: bool = false;
     // The clip position is `spaces.clip · position`.
     const POSITION_ONLY: bool = true;
+    const READS_DEPTH: bool = false;
 
     fn vertex(&self, v: &Vertex) -> ClipVertex<SurfacePoint> {
         ClipVertex {
@@ -155,6 +156,7 @@ impl<S: Surface> Shader for PerVertex<S> {
     const DISCARDS: bool = false;
     // The clip position is `spaces.clip · position`.
     const POSITION_ONLY: bool = true;
+    const READS_DEPTH: bool = false;
 
     fn vertex(&self, v: &Vertex) -> ClipVertex<Vec3> {
         let normal = V3::from(self.spaces.normal * v.normal).normalize();
@@ -183,6 +185,7 @@ impl<S: Surface> Shader for PerTriangle<S> {
     const DISCARDS: bool = false;
     // The clip position is `spaces.clip · position`.
     const POSITION_ONLY: bool = true;
+    const READS_DEPTH: bool = false;
 
     /// The three vertices of a triangle carry the same centroid and face normal, so they
     /// compute the same colour; `Flat` hands it to every fragment unchanged.

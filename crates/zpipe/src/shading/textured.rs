@@ -124,6 +124,7 @@ impl<S: TexturedSurface> Shader for Textured<S> {
     const DISCARDS: bool = false;
     // The clip position is `spaces.clip · position`.
     const POSITION_ONLY: bool = true;
+    const READS_DEPTH: bool = false;
 
     fn vertex(&self, v: &TexturedVertex) -> ClipVertex<TexturedPoint> {
         let linear = Mat3::from_mat4(self.spaces.shading);

@@ -82,6 +82,7 @@ impl Shader for Wireframe {
     type Varyings = Flat<[Vec3; 3]>;
     // The clip position is `clip · position`.
     const POSITION_ONLY: bool = true;
+    const READS_DEPTH: bool = false;
 
     fn vertex(&self, v: &WireVertex) -> ClipVertex<Self::Varyings> {
         let [a, b, c] = v.corners.map(|p| self.homogeneous_pixel(p));
