@@ -5,7 +5,7 @@ use std::path::PathBuf;
 use clap::{Args, Parser, Subcommand};
 use glam::DVec3;
 use zpipe::fixed::MAX_IMAGE_SIZE;
-use zpipe::{Animation, Antialias, CullMode, Frequency, Orbit, ShaderKind, Visibility};
+use zpipe::{Animation, Antialias, CullMode, Encoding, Frequency, Orbit, ShaderKind, Visibility};
 
 /// A fast, correct software graphics pipeline: z-buffer, Blinn-Phong, flat / Gouraud / Phong.
 ///
@@ -185,6 +185,11 @@ pub struct SceneArgs {
     /// Face culling (overrides the scene).
     #[arg(long, value_parser = names(CullMode::NAMES))]
     pub cull: Option<String>,
+
+    /// How linear colours become 8-bit output: "linear" (`round(c · 255)`) or "srgb" (the
+    /// sRGB curve first, as glTF viewers display) (overrides the scene's [render].output).
+    #[arg(long, value_parser = names(Encoding::NAMES))]
+    pub encoding: Option<String>,
 
     /// Draw the edges of every visible triangle over the shaded image, in the scene's
     /// [render].wireframe_color (default white); hidden edges stay hidden (turns on the

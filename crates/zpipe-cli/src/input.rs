@@ -6,7 +6,8 @@ use std::sync::Arc;
 use glam::DVec3;
 use zpipe::fixed::MAX_IMAGE_SIZE;
 use zpipe::{
-    Antialias, CullMode, Frequency, Light, Material, Object, PointLight, Scene, ShaderKind, Transform, Visibility,
+    Antialias, CullMode, Encoding, Frequency, Light, Material, Object, PointLight, Scene, ShaderKind, Transform,
+    Visibility,
 };
 use zpipe_io::mesh_maps::{MapKeys, MeshMaps, Wanted, textured_shader, warn_unmapped};
 use zpipe_io::{Error, LoadOptions, MeshPart, default_scene, is_gltf, load_parts_within, load_scene_with};
@@ -194,6 +195,7 @@ fn apply_overrides(scene: &mut Scene, args: &SceneArgs) {
     render.visibility = pick(&args.visibility, Visibility::from_name, render.visibility);
     render.cull = pick(&args.cull, CullMode::from_name, render.cull);
     render.antialias = pick(&args.antialias, Antialias::from_name, render.antialias);
+    render.output = pick(&args.encoding, Encoding::from_name, render.output);
     render.wireframe |= args.wireframe;
 }
 

@@ -181,9 +181,14 @@ impl Model {
 
     /// Renders the model as a 64 × 64 image (no `--shader`).
     fn render(&self) -> (u32, u32, Vec<u8>) {
+        self.render_with(&[])
+    }
+
+    /// [`Model::render`] with more flags.
+    fn render_with(&self, flags: &[&str]) -> (u32, u32, Vec<u8>) {
         let dir = tempfile::tempdir().unwrap();
         std::fs::write(dir.path().join("model.glb"), self.glb()).unwrap();
-        render(dir.path(), &["model.glb", "--height", "64", "-o", "out.png"]).0
+        render(dir.path(), &[&["model.glb", "--height", "64", "-o", "out.png"], flags].concat()).0
     }
 }
 
@@ -225,6 +230,30 @@ fn a_glb_s_base_colour_texture_is_srgb_decoded_and_multiplied_by_its_factor() {
         .map(|t| [0, 1, 2].map(|c| byte(f64::from(srgb_decode(f32::from(t[c]) / 255.0)) * factor[c] + AMBIENT)));
     assert_eq!(drawn, expected);
     assert_eq!(expected[0], [160, 29, 21], "sRGB (200, 100, 50) is linear (0.578, 0.127, 0.032)");
+}
+
+/// The sRGB transfer function (IEC 61966-2-1).
+fn srgb_encode(linear: f64) -> f64 {
+    if linear <= 0.003_130_8 { 12.92 * linear } else { 1.055 * linear.powf(1.0 / 2.4) - 0.055 }
+}
+
+#[test]
+fn encoding_srgb_applies_the_srgb_curve_to_a_glb_s_linear_colours() {
+    let texture = png(2, 2, SRGB_TEXELS.as_flattened());
+    let material = json!({"pbrMetallicRoughness": {"baseColorTexture": {"index": 0}}});
+    let model = Model::new(material, vec![texture]);
+    let linear = quarters(&model.render());
+    let srgb = quarters(&model.render_with(&["--encoding", "srgb"]));
+    assert_eq!(quarters(&model.render_with(&["--encoding", "linear"])), linear, "linear is the default");
+    for (q, texel) in SRGB_TEXELS.iter().enumerate() {
+        for c in 0..3 {
+            let lit = (f64::from(srgb_decode(f32::from(texel[c]) / 255.0)) + AMBIENT).min(1.0);
+            let want = byte(srgb_encode(lit));
+            assert!(srgb[q][c].abs_diff(want) <= 1, "quarter {q} channel {c}: {} vs {want}", srgb[q][c]);
+        }
+    }
+    // Dark linear values come out much brighter: (10, 60, 120) is linear (0.003, 0.045, 0.188).
+    assert!(srgb[2].iter().zip(linear[2]).all(|(s, l)| *s > l + 30), "{:?} vs {:?}", srgb[2], linear[2]);
 }
 
 #[test]
