@@ -10,7 +10,7 @@ use zpipe::{
     Visibility,
 };
 use zpipe_io::mesh_maps::{MapKeys, MeshMaps, Wanted, textured_shader, warn_unmapped};
-use zpipe_io::{Error, LoadOptions, MeshPart, default_scene, is_gltf, load_parts_within, load_scene_with};
+use zpipe_io::{Error, LoadOptions, LoadedScene, MeshPart, default_scene, is_gltf, load_parts_within, load_scene_with};
 
 use crate::args::SceneArgs;
 
@@ -62,16 +62,20 @@ pub enum Textures {
 pub fn load(input: Option<&Path>, memory_limit: u64, textures: Textures) -> Result<Scene, Error> {
     match input {
         None => Ok(default_scene()),
-        Some(path) if is_scene_file(path) => {
-            let (shader, all_textures) = match textures {
-                Textures::ForShader(shader) => (shader, false),
-                Textures::All => (None, true),
-            };
-            load_scene_with(path, LoadOptions { memory_limit, shader, all_textures }).map(|loaded| loaded.scene)
-        }
+        Some(path) if is_scene_file(path) => load_scene_file(path, memory_limit, textures).map(|loaded| loaded.scene),
         Some(path) if is_gltf(path) => gltf_scene(path, memory_limit, textures),
         Some(mesh) => fitted_mesh_scene(mesh, memory_limit, textures),
     }
+}
+
+/// A scene file, with the `[[object]]` each of its objects comes from, decoding the textures
+/// `textures` asks for.
+pub fn load_scene_file(path: &Path, memory_limit: u64, textures: Textures) -> Result<LoadedScene, Error> {
+    let (shader, all_textures) = match textures {
+        Textures::ForShader(shader) => (shader, false),
+        Textures::All => (None, true),
+    };
+    load_scene_with(path, LoadOptions { memory_limit, shader, all_textures })
 }
 
 /// Whether an input is read as a scene file (by its `.toml` extension).

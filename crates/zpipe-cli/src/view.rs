@@ -1,6 +1,5 @@
 //! `zpipe view`: load the input as `zpipe render` does, then hand it to the viewer crate.
 
-use zpipe_io::LoadOptions;
 use zpipe_view::source::Source;
 
 use crate::args::ViewArgs;
@@ -14,17 +13,14 @@ pub fn run(args: &ViewArgs) -> Result<(), String> {
         Some(mesh) => Source::Mesh(mesh),
     };
     // A scene file is read once, with the `[[object]]` each object comes from.
+    // Every texture: the viewer's keys switch shaders.
+    let (textures, limit) = (input::Textures::All, args.memory_limit);
     let (mut scene, entries) = match source {
         Source::SceneFile(path) => {
-            // Every texture: the viewer's keys switch shaders.
-            let options = LoadOptions { memory_limit: args.memory_limit, shader: None, all_textures: true };
-            let loaded = zpipe_io::load_scene_with(path, options).map_err(|e| e.to_string())?;
+            let loaded = input::load_scene_file(path, limit, textures).map_err(|e| e.to_string())?;
             (loaded.scene, Some(loaded.entries))
         }
-        _ => {
-            let textures = input::Textures::All;
-            (input::load(args.input.as_deref(), args.memory_limit, textures).map_err(|e| e.to_string())?, None)
-        }
+        _ => (input::load(args.input.as_deref(), limit, textures).map_err(|e| e.to_string())?, None),
     };
     if let Some(w) = args.width {
         scene.image.width = w;

@@ -6,6 +6,7 @@ use std::path::{Path, PathBuf};
 use std::process::Command;
 
 use serde_json::json;
+use zpipe::resolve::srgb_encode;
 use zpipe::texture::srgb_decode;
 
 /// Runs `zpipe render ARGS` in `dir`, expecting success; returns the image and stderr.
@@ -232,11 +233,6 @@ fn a_glb_s_base_colour_texture_is_srgb_decoded_and_multiplied_by_its_factor() {
     assert_eq!(expected[0], [160, 29, 21], "sRGB (200, 100, 50) is linear (0.578, 0.127, 0.032)");
 }
 
-/// The sRGB transfer function (IEC 61966-2-1).
-fn srgb_encode(linear: f64) -> f64 {
-    if linear <= 0.003_130_8 { 12.92 * linear } else { 1.055 * linear.powf(1.0 / 2.4) - 0.055 }
-}
-
 #[test]
 fn encoding_srgb_applies_the_srgb_curve_to_a_glb_s_linear_colours() {
     let texture = png(2, 2, SRGB_TEXELS.as_flattened());
@@ -248,7 +244,7 @@ fn encoding_srgb_applies_the_srgb_curve_to_a_glb_s_linear_colours() {
     for (q, texel) in SRGB_TEXELS.iter().enumerate() {
         for c in 0..3 {
             let lit = (f64::from(srgb_decode(f32::from(texel[c]) / 255.0)) + AMBIENT).min(1.0);
-            let want = byte(srgb_encode(lit));
+            let want = byte(f64::from(srgb_encode(lit as f32)));
             assert!(srgb[q][c].abs_diff(want) <= 1, "quarter {q} channel {c}: {} vs {want}", srgb[q][c]);
         }
     }

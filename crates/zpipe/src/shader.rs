@@ -106,7 +106,8 @@ pub struct Fragment<V> {
     pub x: u32,
     /// Pixel row, 0 at the top.
     pub y: u32,
-    /// Window depth in [0, 1], interpolated linearly in screen space.
+    /// Window depth in [0, 1], interpolated linearly in screen space; `NaN` for a shader
+    /// that says it does not read it ([`Shader::READS_DEPTH`]).
     pub depth: f32,
     /// Whether the triangle is counter-clockwise in window space.
     pub front_facing: bool,

@@ -54,31 +54,34 @@ fn covered(framebuffer: &Framebuffer) -> Vec<(u32, u32)> {
     pixels
 }
 
-#[test]
-fn a_shader_that_reads_depth_sees_the_depth_the_test_stored() {
+/// Every pixel the triangle covers, drawn by `DepthAsColor::<READS, _>` deferred and forward,
+/// by both rasterizers, with what it shows: the colour's red and the stored depth.
+fn seen_and_stored<const READS: bool>() -> Vec<(String, f32, f32)> {
+    let mut pixels = Vec::new();
     for rasterizer in common::RASTERIZERS {
-        for framebuffer in [
-            sloped_triangle(&DepthAsColor::<true, false>, rasterizer),
-            sloped_triangle(&DepthAsColor::<true, true>, rasterizer),
+        for (way, framebuffer) in [
+            ("deferred", sloped_triangle(&DepthAsColor::<READS, false>, rasterizer)),
+            ("forward", sloped_triangle(&DepthAsColor::<READS, true>, rasterizer)),
         ] {
             for (x, y) in covered(&framebuffer) {
-                let (seen, stored) = (framebuffer.color(x, y).x, framebuffer.depth(x, y));
-                assert_eq!(seen.to_bits(), stored.to_bits(), "({x}, {y}), {rasterizer:?}: saw {seen}, stored {stored}");
+                let at = format!("({x}, {y}), {rasterizer:?}, {way}");
+                pixels.push((at, framebuffer.color(x, y).x, framebuffer.depth(x, y)));
             }
         }
+    }
+    pixels
+}
+
+#[test]
+fn a_shader_that_reads_depth_sees_the_depth_the_test_stored() {
+    for (at, seen, stored) in seen_and_stored::<true>() {
+        assert_eq!(seen.to_bits(), stored.to_bits(), "{at}: saw {seen}, stored {stored}");
     }
 }
 
 #[test]
 fn a_shader_that_does_not_read_depth_is_given_nan() {
-    for rasterizer in common::RASTERIZERS {
-        for framebuffer in [
-            sloped_triangle(&DepthAsColor::<false, false>, rasterizer),
-            sloped_triangle(&DepthAsColor::<false, true>, rasterizer),
-        ] {
-            for (x, y) in covered(&framebuffer) {
-                assert!(framebuffer.color(x, y).x.is_nan(), "({x}, {y}), {rasterizer:?}");
-            }
-        }
+    for (at, seen, _) in seen_and_stored::<false>() {
+        assert!(seen.is_nan(), "{at}: saw {seen}");
     }
 }
