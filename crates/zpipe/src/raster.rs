@@ -155,12 +155,18 @@ pub fn resolve_sample_visibility(
     // sample: a third depth test in the lane loop costs 2 % of a 4× frame (callgrind).
     let lanes = depth_mode.test != DepthTest::Equal && !tiny;
     if lanes && extent(0) <= MAX_EXTENT_X8 && extent(1) <= MAX_EXTENT_X8 {
-        match tile.samples {
-            1 => return resolve_lanes::<1>(tri, rect, id, depth_mode, pattern, tile),
-            2 => return resolve_lanes::<2>(tri, rect, id, depth_mode, pattern, tile),
-            4 => return resolve_lanes::<4>(tri, rect, id, depth_mode, pattern, tile),
-            8 => return resolve_lanes::<8>(tri, rect, id, depth_mode, pattern, tile),
-            16 => return resolve_lanes::<16>(tri, rect, id, depth_mode, pattern, tile),
+        // A lane group of a border tile whose width is not a multiple of a group's pixels
+        // can reach past the tile's pixels, into its padding.
+        let past_tile = (tile.rect.x1 - tile.rect.x0) as usize % (LANES / tile.samples).max(1) != 0;
+        let args = (tri, rect, id, depth_mode, pattern);
+        match (tile.samples, past_tile) {
+            (1, false) => return resolve_lanes::<1, false>(args, tile),
+            (1, true) => return resolve_lanes::<1, true>(args, tile),
+            (2, false) => return resolve_lanes::<2, false>(args, tile),
+            (2, true) => return resolve_lanes::<2, true>(args, tile),
+            (4, _) => return resolve_lanes::<4, false>(args, tile),
+            (8, _) => return resolve_lanes::<8, false>(args, tile),
+            (16, _) => return resolve_lanes::<16, false>(args, tile),
             _ => {}
         }
     }
@@ -179,13 +185,14 @@ pub fn resolve_sample_visibility(
 /// sixteen. Each lane's edge values are the row's edge values at a pixel centre plus a
 /// constant — the lane's pixel step and sample offset, through the edge's slopes — so one
 /// loop serves every sample count, with every lane busy when `N > 1`.
+///
+/// A lane left of the triangle's box, or right of it inside the tile, is outside the
+/// triangle, and its edge values say so. `PAST_TILE` masks the lanes right of the tile's
+/// pixels, which a group reaches in a border tile whose width is not a multiple of a group:
+/// there the triangle may go on beyond the image, and the padding must stay untouched.
 #[inline(never)]
-fn resolve_lanes<const N: usize>(
-    tri: &TriangleSetup,
-    rect: PixelRect,
-    id: u32,
-    depth_mode: DepthMode,
-    pattern: SamplePattern,
+fn resolve_lanes<const N: usize, const PAST_TILE: bool>(
+    (tri, rect, id, depth_mode, pattern): (&TriangleSetup, PixelRect, u32, DepthMode, SamplePattern),
     tile: &mut Tile<'_>,
 ) {
     let (pixels_per_group, groups_per_pixel) = ((LANES / N).max(1), (N / LANES).max(1));
@@ -198,7 +205,7 @@ fn resolve_lanes<const N: usize>(
     // Edge values are kept less the fill rule's minimum, so that a lane is inside all three
     // edges iff none of them has its sign bit set.
     let min = edges.map(|e| i32x4::splat(e.min as i32));
-    let (x0, x1) = (i32x4::splat(rect.x0 as i32), i32x4::splat(rect.x1 as i32 - 1));
+    let x1 = i32x4::splat(tile.rect.x1 as i32 - 1);
     let (inv_area, depth) = (f32x4::splat(tri.inv_area), tri.depth.map(f32x4::splat));
     for y in rect.y0..rect.y1 {
         let (cx, cy) = (pixel_centre(i64::from(x_start)), pixel_centre(i64::from(y)));
@@ -209,10 +216,9 @@ fn resolve_lanes<const N: usize>(
         for _ in (x_start..rect.x1).step_by(pixels_per_group) {
             for e in &mut lanes[..groups_per_pixel] {
                 let mut outside = e[0] | e[1] | e[2];
-                // A lane left of `x0` or right of `x1` has a negative difference. With one
-                // pixel per group, every lane is inside the rectangle.
-                if pixels_per_group > 1 {
-                    outside |= (xs - x0) | (x1 - xs);
+                // A lane right of the tile's last pixel has a negative difference.
+                if PAST_TILE {
+                    outside |= x1 - xs;
                 }
                 // No branch on coverage: along a small triangle's edges it is a coin toss,
                 // and a lane group that misses costs less than a mispredicted jump
@@ -282,3 +288,6 @@ fn write_visible(tile: &mut Tile<'_>, offset: usize, covered: f32x4, z: f32x4, i
     let visibility = cast::<f32x4, i32x4>(kept).select(i32x4::splat(id as i32), cast(visibility));
     tile.visibility[group].copy_from_slice(&cast::<i32x4, [u32; LANES]>(visibility));
 }
+
+#[cfg(test)]
+mod tests;

@@ -111,6 +111,19 @@ impl Real for f32x8 {
     fn all_lt(self, bound: f32) -> bool {
         self.simd_lt(f32x8::splat(bound)).all()
     }
+    /// SSE's `maxps` is this `max` exactly (the second operand where either is NaN or both
+    /// are zero): one instruction where the compare and select take four.
+    #[cfg(target_feature = "sse")]
+    #[inline]
+    fn max(self, other: Self) -> Self {
+        self.fast_max(other)
+    }
+    /// SSE's `minps`, likewise. (Without SSE, `fast_min` and `fast_max` may differ on NaN.)
+    #[cfg(target_feature = "sse")]
+    #[inline]
+    fn min(self, other: Self) -> Self {
+        self.fast_min(other)
+    }
 }
 
 /// Mantissa bits of an `f32`.
@@ -376,6 +389,21 @@ mod tests {
             assert_eq!(got[i].to_bits(), pow(x, 150.0).to_bits(), "lane {i}");
         }
         assert_eq!(PowUniform::new(-1.0).of(0.5f32), pow(0.5, -1.0), "no skip for p ≤ 0");
+    }
+
+    /// NaN on either side and zeros of both signs: where a `max` or `min` could pick the
+    /// other operand.
+    #[test]
+    fn lane_max_and_min_pick_what_the_scalar_ones_pick() {
+        let values = [f32::NAN, -f32::NAN, 0.0, -0.0, 1.0, -1.0, f32::INFINITY, f32::MIN_POSITIVE];
+        for &a in &values {
+            let (lanes_a, lanes_b) = std::hint::black_box((f32x8::splat(a), f32x8::from(values)));
+            let (max, min) = (Real::max(lanes_a, lanes_b).to_array(), Real::min(lanes_a, lanes_b).to_array());
+            for (i, &b) in values.iter().enumerate() {
+                assert_eq!(max[i].to_bits(), Real::max(a, b).to_bits(), "max({a}, {b})");
+                assert_eq!(min[i].to_bits(), Real::min(a, b).to_bits(), "min({a}, {b})");
+            }
+        }
     }
 
     #[test]
