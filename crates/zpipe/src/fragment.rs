@@ -47,7 +47,7 @@ fn fragment_at<S: Shader>(
         let dw = attrs.perspective_weight_derivatives(b, tri.barycentric_gradients());
         varyings = varyings.with_derivatives(&attrs.varyings, dw);
     }
-    let depth = if S::READS_DEPTH { tri.depth_at(b) } else { f32::NAN };
+    let depth = if S::READS_DEPTH { tri.depth_at(e) } else { f32::NAN };
     Fragment { x, y, depth, front_facing: attrs.front_facing, coverage, varyings }
 }
 
@@ -61,7 +61,7 @@ fn passes(depth_mode: DepthMode, depth: f32, stored: f32) -> bool {
 /// write its depth and record `id` as the triangle the pixel shows.
 #[inline]
 pub fn resolve_visibility(tri: &TriangleSetup, e: [i64; 3], id: u32, depth_mode: DepthMode, pixel: PixelMut<'_>) {
-    let depth = tri.depth_at(tri.barycentrics(e));
+    let depth = tri.depth_at(e);
     if passes(depth_mode, depth, *pixel.depth) {
         *pixel.visibility = id;
         if depth_mode.write {
@@ -85,7 +85,7 @@ pub fn shade_forward<S: Shader>(
     pixel: PixelMut<'_>,
 ) -> bool {
     let tri = triangle.0;
-    let depth = tri.depth_at(tri.barycentrics(e));
+    let depth = tri.depth_at(e);
     if !passes(depth_mode, depth, *pixel.depth) {
         return false;
     }
@@ -115,7 +115,7 @@ pub fn shade_forward_pixel<S: Shader>(
     let mut depths = [0.0; MAX_SAMPLES];
     let mut passed = 0;
     for s in (0..samples.len()).filter(|&s| covered >> s & 1 == 1) {
-        depths[s] = tri.depth_at(tri.barycentrics(samples[s]));
+        depths[s] = tri.depth_at(samples[s]);
         if passes(depth_mode, depths[s], *tile.sample_mut(xy.0, xy.1, s).depth) {
             passed |= 1 << s;
         }

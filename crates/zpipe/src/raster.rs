@@ -156,17 +156,17 @@ pub fn resolve_sample_visibility(
     let lanes = depth_mode.test != DepthTest::Equal && !tiny;
     if lanes && extent(0) <= MAX_EXTENT_X8 && extent(1) <= MAX_EXTENT_X8 {
         // A lane group of a border tile whose width is not a multiple of a group's pixels
-        // can reach past the tile's pixels, into its padding.
-        let past_tile = (tile.rect.x1 - tile.rect.x0) as usize % (LANES / tile.samples).max(1) != 0;
+        // (four with one sample, two with two) can reach past the tile's pixels.
+        let width = tile.rect.x1 - tile.rect.x0;
         let args = (tri, rect, id, depth_mode, pattern);
-        match (tile.samples, past_tile) {
-            (1, false) => return resolve_lanes::<1, false>(args, tile),
-            (1, true) => return resolve_lanes::<1, true>(args, tile),
-            (2, false) => return resolve_lanes::<2, false>(args, tile),
-            (2, true) => return resolve_lanes::<2, true>(args, tile),
-            (4, _) => return resolve_lanes::<4, false>(args, tile),
-            (8, _) => return resolve_lanes::<8, false>(args, tile),
-            (16, _) => return resolve_lanes::<16, false>(args, tile),
+        match tile.samples {
+            1 if width.is_multiple_of(4) => return resolve_lanes::<1, false>(args, tile),
+            1 => return resolve_lanes::<1, true>(args, tile),
+            2 if width.is_multiple_of(2) => return resolve_lanes::<2, false>(args, tile),
+            2 => return resolve_lanes::<2, true>(args, tile),
+            4 => return resolve_lanes::<4, false>(args, tile),
+            8 => return resolve_lanes::<8, false>(args, tile),
+            16 => return resolve_lanes::<16, false>(args, tile),
             _ => {}
         }
     }
@@ -206,32 +206,47 @@ fn resolve_lanes<const N: usize, const PAST_TILE: bool>(
     // edges iff none of them has its sign bit set.
     let min = edges.map(|e| i32x4::splat(e.min as i32));
     let x1 = i32x4::splat(tile.rect.x1 as i32 - 1);
-    let (inv_area, depth) = (f32x4::splat(tri.inv_area), tri.depth.map(f32x4::splat));
-    for y in rect.y0..rect.y1 {
-        let (cx, cy) = (pixel_centre(i64::from(x_start)), pixel_centre(i64::from(y)));
-        let row = edges.map(|e| i32x4::splat((e.at(cx, cy) - e.min) as i32));
-        let mut lanes = lane_edge.map(|lane| [0, 1, 2].map(|i| row[i] + lane[i]));
+    let depth = (f32x4::splat(tri.depth.base), tri.depth.slopes.map(f32x4::splat));
+    // A row's groups step its lanes right `steps` times; one step back by as much and down a
+    // row starts the next row's lanes (exact integers, wrapping as the lanes do).
+    let steps = (rect.x1 - x_start).div_ceil(pixels_per_group as u32);
+    let next_row = edges.map(|e| {
+        let back = e.dx * SUBPIXEL_ONE * pixels_per_group as i64 * i64::from(steps);
+        i32x4::splat((e.dy * SUBPIXEL_ONE - back) as i32)
+    });
+    let (cx, cy) = (pixel_centre(i64::from(x_start)), pixel_centre(i64::from(rect.y0)));
+    let first_row = edges.map(|e| i32x4::splat((e.at(cx, cy) - e.min) as i32));
+    let mut lanes = lane_edge.map(|lane| [0, 1, 2].map(|i| first_row[i] + lane[i]));
+    let mut row_offset = tile.offset(x_start, rect.y0) * N;
+    let row_len = steps as usize * groups_per_pixel * LANES;
+    for _ in rect.y0..rect.y1 {
         let mut xs = i32x4::splat(x_start as i32) + lane_x;
-        let mut offset = tile.offset(x_start, y) * N;
-        for _ in (x_start..rect.x1).step_by(pixels_per_group) {
-            for e in &mut lanes[..groups_per_pixel] {
-                let mut outside = e[0] | e[1] | e[2];
-                // A lane right of the tile's last pixel has a negative difference.
-                if PAST_TILE {
-                    outside |= x1 - xs;
-                }
-                // No branch on coverage: along a small triangle's edges it is a coin toss,
-                // and a lane group that misses costs less than a mispredicted jump
-                // (measured: −3 % per 1-sample frame, −4 % per 4× frame).
-                let covered = outside.simd_gt(i32x4::splat(-1));
-                let b = [0, 1, 2].map(|i| (e[i] + min[i]).round_float() * inv_area);
-                let z = clamp_depth(depth[0] * b[0] + depth[1] * b[1] + depth[2] * b[2]);
-                write_visible(tile, offset, cast::<i32x4, f32x4>(covered), z, id, depth_mode);
-                *e = [0, 1, 2].map(|i| e[i] + group_step[i]);
-                offset += LANES;
+        // The row's groups of depths and ids, sliced once: no bounds check per group.
+        let row = row_offset..row_offset + row_len;
+        let (depths, ids) = (tile.depth[row.clone()].as_chunks_mut().0, tile.visibility[row].as_chunks_mut().0);
+        for (k, group) in depths.iter_mut().zip(ids).enumerate() {
+            // Group `k` is group `k mod groups_per_pixel` of its pixel (a power of two).
+            let e = &mut lanes[k % groups_per_pixel];
+            let mut outside = e[0] | e[1] | e[2];
+            // A lane right of the tile's last pixel has a negative difference (and a group
+            // holds whole pixels: only `N ≤ 2` comes here).
+            if PAST_TILE {
+                outside |= x1 - xs;
+                xs += i32x4::splat(pixels_per_group as i32);
             }
-            xs += i32x4::splat(pixels_per_group as i32);
+            // No branch on coverage: along a small triangle's edges it is a coin toss,
+            // and a lane group that misses costs less than a mispredicted jump
+            // (measured: −3 % per 1-sample frame, −4 % per 4× frame).
+            let covered = outside.simd_gt(i32x4::splat(-1));
+            let [e0, e1] = [0, 1].map(|i| (e[i] + min[i]).round_float());
+            let z = clamp_depth(depth.0 + depth.1[0] * e0 + depth.1[1] * e1);
+            write_visible(group, cast::<i32x4, f32x4>(covered), z, id, depth_mode);
+            *e = [0, 1, 2].map(|i| e[i] + group_step[i]);
         }
+        for lane in &mut lanes[..groups_per_pixel] {
+            *lane = [0, 1, 2].map(|i| lane[i] + next_row[i]);
+        }
+        row_offset += tile.size as usize * N;
     }
 }
 
@@ -264,29 +279,34 @@ fn lane_constants<const N: usize>(edges: &[Edge; 3], pattern: SamplePattern) -> 
 /// lanes' edge values less the value at the first pixel's centre.
 type LaneConstants = (i32x4, [[i32x4; 3]; MAX_GROUPS_PER_PIXEL]);
 
-/// `z` clamped to [0, 1] exactly as `f32::clamp` in `TriangleSetup::depth_at` does: `z` is
-/// never NaN (vertex depths and barycentrics are finite), and `maxps`/`minps` with the bound
-/// first return `z` itself, sign of zero included, unless it lies outside.
+/// `z` clamped to [0, 1] as [`crate::setup::clamp_depth`] does it: `maxps` then `minps`
+/// with `z` first give its `if` tests exactly (0 for NaN or −0). With the bound first, as
+/// `f32::clamp` needs for the sign of zero, the compiler copies the constants around the
+/// loop (4× MSAA: 58 instructions a lane group instead of 39).
 #[inline]
 fn clamp_depth(z: f32x4) -> f32x4 {
-    f32x4::ONE.fast_min(f32x4::ZERO.fast_max(z))
+    z.fast_max(f32x4::ZERO).fast_min(f32x4::ONE)
 }
 
-/// The depth test and visibility write of the lane group at `offset`, for the lanes of
-/// `covered` (all bits set in a covered lane).
+/// The depth test and visibility write of a lane group, for the lanes of `covered` (all
+/// bits set in a covered lane).
 #[inline]
-fn write_visible(tile: &mut Tile<'_>, offset: usize, covered: f32x4, z: f32x4, id: u32, depth_mode: DepthMode) {
-    let group = offset..offset + LANES;
-    let stored = f32x4::from(<[f32; LANES]>::try_from(&tile.depth[group.clone()]).expect("a lane group"));
+fn write_visible(
+    (depths, ids): (&mut [f32; LANES], &mut [u32; LANES]),
+    covered: f32x4,
+    z: f32x4,
+    id: u32,
+    depth_mode: DepthMode,
+) {
+    let stored = f32x4::from(*depths);
     // `z < stored` is false for NaN, as in the scalar test.
     debug_assert_ne!(depth_mode.test, DepthTest::Equal, "EQUAL goes sample by sample");
     let kept = if depth_mode.test == DepthTest::Less { covered & z.simd_lt(stored) } else { covered };
     if depth_mode.write {
-        tile.depth[group.clone()].copy_from_slice(&kept.select(z, stored).to_array());
+        *depths = kept.select(z, stored).to_array();
     }
-    let visibility: [u32; LANES] = tile.visibility[group.clone()].try_into().expect("a lane group");
-    let visibility = cast::<f32x4, i32x4>(kept).select(i32x4::splat(id as i32), cast(visibility));
-    tile.visibility[group].copy_from_slice(&cast::<i32x4, [u32; LANES]>(visibility));
+    let visibility = cast::<f32x4, i32x4>(kept).select(i32x4::splat(id as i32), cast(*ids));
+    *ids = cast::<i32x4, [u32; LANES]>(visibility);
 }
 
 #[cfg(test)]

@@ -91,8 +91,48 @@ pub struct TriangleSetup {
     pub bbox: PixelRect,
     /// `1 / (2 · area)` in sub-pixel² units, to turn edge values into barycentrics.
     pub inv_area: f32,
-    /// Window depth of each vertex, in [0, 1].
-    pub depth: [f32; 3],
+    /// Window depth, from the edge values.
+    pub depth: DepthPlane,
+}
+
+/// Window depth as a function of two of a triangle's edge values: `z = base + slopes[0] · E₀
+/// + slopes[1] · E₁`, left to right, clamped to [0, 1].
+///
+/// It is the depth `d₀ b₀ + d₁ b₁ + d₂ b₂` of the vertices interpolated with the barycentrics
+/// `bᵢ = Eᵢ / 2A`, rewritten with `b₂ = 1 − b₀ − b₁` (the edge values sum to `2A` exactly):
+/// two products and two sums per sample instead of six products, and exactly `d₂` at vertex 2.
+/// Every path (lanes, scalar, the reference rasterizer, a shader that reads depth) uses this
+/// one formula, so they agree bit for bit.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct DepthPlane {
+    /// The depth where `E₀ = E₁ = 0`: vertex 2's.
+    pub base: f32,
+    /// `(dᵢ − d₂) / 2A` for edges 0 and 1.
+    pub slopes: [f32; 2],
+}
+
+impl DepthPlane {
+    /// The plane through depths `d` at the vertices of a triangle with `1 / 2A = inv_area`.
+    #[must_use]
+    pub fn new(d: [f32; 3], inv_area: f32) -> Self {
+        Self { base: d[2], slopes: [(d[0] - d[2]) * inv_area, (d[1] - d[2]) * inv_area] }
+    }
+
+    /// The depth, unclamped, where the edge values are `e0` and `e1` (as `f32`).
+    #[inline]
+    #[must_use]
+    pub fn at(&self, e0: f32, e1: f32) -> f32 {
+        self.base + self.slopes[0] * e0 + self.slopes[1] * e1
+    }
+}
+
+/// `z` clamped to [0, 1] by two tests, the way SSE's `maxps` and `minps` with `z` first
+/// do it (so the lane rasterizer gives the same bits): 0 for NaN and for −0.
+#[inline]
+#[must_use]
+pub fn clamp_depth(z: f32) -> f32 {
+    let z = if z > 0.0 { z } else { 0.0 };
+    if z < 1.0 { z } else { 1.0 }
 }
 
 /// What fragment shading needs of a triangle, gathered only for triangles that some pixel
@@ -203,13 +243,13 @@ impl TriangleSetup {
         [edges.map(|e| e.dx as f32 * per_pixel), edges.map(|e| e.dy as f32 * per_pixel)]
     }
 
-    /// Window depth, interpolated linearly in screen space (it is affine there), clamped to
-    /// [0, 1]: the barycentrics are rounded, so three vertices at depth 1 (on the far plane)
-    /// can interpolate to `1 + 2^-23`.
+    /// Window depth where the edge values are `e`, interpolated linearly in screen space (it
+    /// is affine there; [`DepthPlane`]), clamped to [0, 1] ([`clamp_depth`]): the products
+    /// are rounded, so a triangle from depth 0 to 1 can interpolate to just outside.
     #[inline]
     #[must_use]
-    pub fn depth_at(&self, b: [f32; 3]) -> f32 {
-        (self.depth[0] * b[0] + self.depth[1] * b[1] + self.depth[2] * b[2]).clamp(0.0, 1.0)
+    pub fn depth_at(&self, e: [i64; 3]) -> f32 {
+        clamp_depth(self.depth.at(e[0] as f32, e[1] as f32))
     }
 }
 
@@ -379,7 +419,13 @@ fn setup_triangle(
     let bbox = pixel_bounds(&[a, b, c], viewport)?;
     // Snapped coordinates are inside the budget (|X| < 2^23), so they fit i32.
     let vertices = [a, b, c].map(|v| v.map(|c| c as i32));
-    Some(TriangleSetup { vertices, bbox, inv_area: 1.0 / area as f32, depth: positive_order(depth, front_facing) })
+    let inv_area = 1.0 / area as f32;
+    Some(TriangleSetup {
+        vertices,
+        bbox,
+        inv_area,
+        depth: DepthPlane::new(positive_order(depth, front_facing), inv_area),
+    })
 }
 
 #[cfg(test)]
