@@ -95,8 +95,8 @@ pub struct TriangleSetup {
     pub depth: DepthPlane,
 }
 
-/// Window depth as a function of two of a triangle's edge values: `z = base + slopes[0] · E₀
-/// + slopes[1] · E₁`, left to right, clamped to [0, 1].
+/// Window depth as a function of two of a triangle's edge values:
+/// `z = base + slopes[0] · E₀ + slopes[1] · E₁`, left to right, clamped to [0, 1].
 ///
 /// It is the depth `d₀ b₀ + d₁ b₁ + d₂ b₂` of the vertices interpolated with the barycentrics
 /// `bᵢ = Eᵢ / 2A`, rewritten with `b₂ = 1 − b₀ − b₁` (the edge values sum to `2A` exactly):
