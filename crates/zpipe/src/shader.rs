@@ -142,8 +142,8 @@ pub trait Shader: Sync {
     const POSITION_ONLY: bool = false;
 
     /// Whether [`Shader::fragment`] reads [`Fragment::depth`]. A shader that does not should
-    /// say `false`: its fragments then skip interpolating depth (three products and a clamp
-    /// per pixel) and carry `NaN` instead. The depth test never uses this value.
+    /// say `false`: its fragments then skip interpolating depth (two products, two sums and
+    /// a clamp per pixel) and carry `NaN` instead. The depth test never uses this value.
     const READS_DEPTH: bool = true;
 
     /// Fragment processing: the linear RGB colour of one fragment, or `None` to discard it
