@@ -203,8 +203,7 @@ fn resolve_lanes<const N: usize, const PAST_TILE: bool>(
     let x_start = rect.x0 - (rect.x0 - tile.rect.x0) % pixels_per_group as u32;
     let group_step = edges.map(|e| i32x4::splat((e.dx * SUBPIXEL_ONE) as i32 * pixels_per_group as i32));
     // Edge values are kept less the fill rule's minimum, so that a lane is inside all three
-    // edges iff none of them has its sign bit set; the depth plane adds it back to E₀, E₁.
-    let min = [0, 1].map(|i| i32x4::splat(edges[i].min as i32));
+    // edges iff none of them has its sign bit set; the depth plane takes them so too.
     let x1 = i32x4::splat(tile.rect.x1 as i32 - 1);
     let depth = (f32x4::splat(tri.depth.base), tri.depth.slopes.map(f32x4::splat));
     // A row's groups step its lanes right `steps` times; one step back by as much and down a
@@ -238,7 +237,7 @@ fn resolve_lanes<const N: usize, const PAST_TILE: bool>(
             // and a lane group that misses costs less than a mispredicted jump
             // (measured: −3 % per 1-sample frame, −4 % per 4× frame).
             let covered = outside.simd_gt(i32x4::splat(-1));
-            let [e0, e1] = [0, 1].map(|i| (e[i] + min[i]).round_float());
+            let [e0, e1] = [0, 1].map(|i| e[i].round_float());
             let z = clamp_depth(depth.0 + depth.1[0] * e0 + depth.1[1] * e1);
             write_visible(group, cast::<i32x4, f32x4>(covered), z, id, depth_mode);
             *e = [0, 1, 2].map(|i| e[i] + group_step[i]);

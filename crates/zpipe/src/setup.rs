@@ -95,30 +95,34 @@ pub struct TriangleSetup {
     pub depth: DepthPlane,
 }
 
-/// Window depth as a function of two of a triangle's edge values:
-/// `z = base + slopes[0] · E₀ + slopes[1] · E₁`, left to right, clamped to [0, 1].
+/// Window depth as a function of two of a triangle's edge values, each less its fill-rule
+/// minimum (`Eᵢ′ = Eᵢ − minᵢ`, what the lane rasterizer keeps):
+/// `z = base + slopes[0] · E₀′ + slopes[1] · E₁′`, left to right, clamped to [0, 1].
 ///
 /// It is the depth `d₀ b₀ + d₁ b₁ + d₂ b₂` of the vertices interpolated with the barycentrics
 /// `bᵢ = Eᵢ / 2A`, rewritten with `b₂ = 1 − b₀ − b₁` (the edge values sum to `2A` exactly):
-/// two products and two sums per sample instead of six products, and exactly `d₂` at vertex 2.
-/// Every path (lanes, scalar, the reference rasterizer, a shader that reads depth) uses this
-/// one formula, so they agree bit for bit.
+/// two products and two sums per sample instead of six products, and the minimums folded
+/// into `base`, so that the lanes add nothing back. Every path (lanes, scalar, the reference
+/// rasterizer, a shader that reads depth) uses this one formula, so they agree bit for bit.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct DepthPlane {
-    /// The depth where `E₀ = E₁ = 0`: vertex 2's.
+    /// The depth where `E₀′ = E₁′ = 0`: vertex 2's, plus each slope whose edge's minimum is 1.
     pub base: f32,
     /// `(dᵢ − d₂) / 2A` for edges 0 and 1.
     pub slopes: [f32; 2],
 }
 
 impl DepthPlane {
-    /// The plane through depths `d` at the vertices of a triangle with `1 / 2A = inv_area`.
+    /// The plane through depths `d` at the vertices of a triangle with `1 / 2A = inv_area`
+    /// whose edges 0 and 1 have the fill-rule minimums `min`.
     #[must_use]
-    pub fn new(d: [f32; 3], inv_area: f32) -> Self {
-        Self { base: d[2], slopes: [(d[0] - d[2]) * inv_area, (d[1] - d[2]) * inv_area] }
+    pub fn new(d: [f32; 3], inv_area: f32, min: [i64; 2]) -> Self {
+        let slopes = [(d[0] - d[2]) * inv_area, (d[1] - d[2]) * inv_area];
+        Self { base: d[2] + slopes[0] * min[0] as f32 + slopes[1] * min[1] as f32, slopes }
     }
 
-    /// The depth, unclamped, where the edge values are `e0` and `e1` (as `f32`).
+    /// The depth, unclamped, where the edge values less their minimums are `e0` and `e1`
+    /// (as `f32`).
     #[inline]
     #[must_use]
     pub fn at(&self, e0: f32, e1: f32) -> f32 {
@@ -249,7 +253,16 @@ impl TriangleSetup {
     #[inline]
     #[must_use]
     pub fn depth_at(&self, e: [i64; 3]) -> f32 {
-        clamp_depth(self.depth.at(e[0] as f32, e[1] as f32))
+        let min = self.depth_minimums();
+        clamp_depth(self.depth.at((e[0] - min[0]) as f32, (e[1] - min[1]) as f32))
+    }
+
+    /// The fill-rule minimums of edges 0 and 1, which [`DepthPlane`] takes off their values.
+    #[inline]
+    #[must_use]
+    pub fn depth_minimums(&self) -> [i64; 2] {
+        let v = [self.vertex(0), self.vertex(1), self.vertex(2)];
+        [Edge::new(v[1], v[2]).min, Edge::new(v[2], v[0]).min]
     }
 }
 
@@ -424,7 +437,11 @@ fn setup_triangle(
         vertices,
         bbox,
         inv_area,
-        depth: DepthPlane::new(positive_order(depth, front_facing), inv_area),
+        depth: DepthPlane::new(
+            positive_order(depth, front_facing),
+            inv_area,
+            [Edge::new(b, c).min, Edge::new(c, a).min],
+        ),
     })
 }
 

@@ -9,7 +9,7 @@ use wide::bytemuck::cast;
 use wide::i32x4;
 
 use super::fragment_at;
-use crate::fixed::pixel_centre;
+use crate::fixed::{SUBPIXEL_ONE, pixel_centre};
 use crate::framebuffer::{NO_TRIANGLE, Tile};
 use crate::samples::SamplePattern;
 use crate::setup::{Edge, Interpolants, TriangleSetup};
@@ -98,6 +98,14 @@ impl Colors<'_> {
         Colors { color, plane: 0, all: 0, uniform: &mut [] }
     }
 
+    /// Writes `c` to every sample of the pixels (or to the single samples) at `offsets`.
+    fn fill(&mut self, offsets: std::ops::Range<usize>, c: Vec3) {
+        if self.plane != 0 {
+            self.uniform[offsets.clone()].fill(true);
+        }
+        self.color[offsets].fill(c);
+    }
+
     /// Writes `c` to the samples in `mask` of the pixel at `offset` (or to the sample at
     /// `offset`), a target of `kind`.
     #[inline(always)]
@@ -137,7 +145,8 @@ pub fn shade_tile<'t, S: Shader + 't>(
     background: Option<Vec3>,
     (pattern, antialias): (SamplePattern, Antialias),
 ) -> u64 {
-    let mut shading = Shading { triangle, prefetch, shader, batches: [None, None], recent: [None; RECENT], shaded: 0 };
+    let queue = Queue { shader, batches: [None, None], shaded: 0 };
+    let mut shading = Shading { triangle, prefetch, recent: [None; RECENT], queue };
     let msaa = antialias == Antialias::Msaa;
     match tile.samples {
         2 if msaa => shading.pixels::<2>(tile, background),
@@ -150,7 +159,7 @@ pub fn shade_tile<'t, S: Shader + 't>(
             }
         }
     }
-    shading.shaded
+    shading.queue.shaded
 }
 
 /// A link of the chain of loads that finds a triangle's interpolants, to start early.
@@ -177,14 +186,19 @@ struct Shading<'t, V, T, P, D> {
     triangle: T,
     /// Starts the loads of a link of a triangle's chain; `None` when its data stays in cache.
     prefetch: Option<P>,
-    shader: D,
-    /// Fragments for whole pixels (or single samples), and for some samples of a pixel:
-    /// apart, so that writing a batch's colours does not branch on which each is.
-    batches: [Option<Batch<V>>; 2],
     /// Triangles shaded lately, each in slot `id mod RECENT`. Neighbouring pixels mostly show
     /// the same triangle, pixels along an edge (with multisampling) the same two, and the
     /// next row the same few as this one: each is looked up about once per tile.
     recent: [Option<Visible<'t, V>>; RECENT],
+    queue: Queue<V, D>,
+}
+
+/// Fragments on their way to the shader `shader(draw)`.
+struct Queue<V, D> {
+    shader: D,
+    /// Fragments for whole pixels (or single samples), and for some samples of a pixel:
+    /// apart, so that writing a batch's colours does not branch on which each is.
+    batches: [Option<Batch<V>>; 2],
     shaded: u64,
 }
 
@@ -203,19 +217,22 @@ where
         for y in rect.y0..rect.y1 {
             let row = (y - rect.y0) as usize * size;
             self.prefetch_rows(&tile.visibility[s..], (row, size, width), samples);
-            for x in rect.x0..rect.x1 {
-                let pixel = row + (x - rect.x0) as usize;
-                let c = plane + pixel;
-                match tile.visibility[pixel * samples + s] {
-                    NO_TRIANGLE => background.into_iter().for_each(|b| colors.color[c] = b),
-                    id => {
-                        let at = [pixel_centre(i64::from(x)) + offset[0], pixel_centre(i64::from(y)) + offset[1]];
-                        self.push(id, at, (x, y), ((c as u32, 1 << s), Kind::Whole), &mut colors);
-                    }
+            let ids = &tile.visibility[row * samples + s..][..(width - 1) * samples + 1];
+            let mut dx = 0;
+            while dx < width {
+                let id = ids[dx * samples];
+                let run = (dx + 1..width).find(|&i| ids[i * samples] != id).unwrap_or(width) - dx;
+                let (x, c) = (rect.x0 + dx as u32, plane + row + dx);
+                if id != NO_TRIANGLE {
+                    let at = [pixel_centre(i64::from(x)) + offset[0], pixel_centre(i64::from(y)) + offset[1]];
+                    self.push(id, (at, run as u32), (x, y), ((c as u32, 1 << s), Kind::Whole), &mut colors);
+                } else if let Some(b) = background {
+                    colors.fill(c..c + run, b);
                 }
+                dx += run;
             }
         }
-        self.flush(&mut colors);
+        self.queue.flush(&mut colors);
     }
 
     /// Every pixel of a multisampled tile, shaded once at its centre for each triangle its
@@ -232,16 +249,27 @@ where
             let row = (y - rect.y0) as usize * size;
             self.prefetch_rows(visibility, (row, size, width), N);
             let (pixels, _) = visibility[row * N..][..width * N].as_chunks::<N>();
-            for ((x, ids), offset) in (rect.x0..).zip(pixels).zip(row..) {
-                // Mostly one triangle (or none) in all samples.
-                if samples_showing(ids, ids[0]) == all {
-                    self.shade((ids[0], (x, y)), ((offset as u32, all), Kind::Whole), background, &mut colors);
-                } else {
-                    self.shade_mixed(ids, (x, y), offset as u32, background, &mut colors);
+            let mut dx = 0;
+            while dx < width {
+                let (ids, x, offset) = (&pixels[dx], rect.x0 + dx as u32, (row + dx) as u32);
+                // Mostly one triangle (or none) in all samples, and in a run of pixels.
+                let id = ids[0];
+                if samples_showing(ids, id) != all {
+                    self.shade_mixed(ids, (x, y), offset, background, &mut colors);
+                    dx += 1;
+                    continue;
                 }
+                let run = (dx + 1..width).find(|&i| samples_showing(&pixels[i], id) != all).unwrap_or(width) - dx;
+                if id != NO_TRIANGLE {
+                    let centre = [pixel_centre(i64::from(x)), pixel_centre(i64::from(y))];
+                    self.push(id, (centre, run as u32), (x, y), ((offset, all), Kind::Whole), &mut colors);
+                } else if let Some(b) = background {
+                    colors.fill(offset as usize..offset as usize + run, b);
+                }
+                dx += run;
             }
         }
-        self.flush(&mut colors);
+        self.queue.flush(&mut colors);
     }
 
     /// Starts loading the triangles that the rows `k + 1` below the pixel row at `row` show,
@@ -276,7 +304,7 @@ where
     ) {
         if id != NO_TRIANGLE {
             let centre = [pixel_centre(i64::from(xy.0)), pixel_centre(i64::from(xy.1))];
-            self.push(id, centre, xy, target, colors);
+            self.push(id, (centre, 1), xy, target, colors);
         } else if let Some(background) = background {
             colors.write(target.0, background, target.1);
         }
@@ -302,11 +330,57 @@ where
         }
     }
 
-    /// Queues the fragment of triangle `id` at sub-pixel point `at` of pixel `xy` for the
-    /// samples `target`, shading the batch first when it is full or for another draw.
+    /// Queues the fragments of triangle `id` for the `len` pixels of a row from `xy`, the first
+    /// at sub-pixel point `at`, for the samples `target` of each (the offsets follow on).
+    /// Edge values step by `dx` from pixel to pixel: exact integers, as if evaluated anew.
     #[inline(always)]
-    fn push(&mut self, id: u32, at: [i64; 2], xy: (u32, u32), (target, kind): (Target, Kind), colors: &mut Colors<'_>) {
-        let (fragment, draw) = self.fragment(id, at, (xy, target.1));
+    fn push(
+        &mut self,
+        id: u32,
+        (at, len): ([i64; 2], u32),
+        xy: (u32, u32),
+        target: (Target, Kind),
+        colors: &mut Colors<'_>,
+    ) {
+        let v = look_up(&mut self.recent, &self.triangle, id);
+        let mut e = v.edges.map(|edge| edge.at(at[0], at[1]));
+        let step = v.edges.map(|edge| edge.dx * SUBPIXEL_ONE);
+        let ((offset, mask), kind) = target;
+        for i in 0..len {
+            let fragment = fragment_at::<S>((v.tri, &v.attrs), e, (xy.0 + i, xy.1), mask);
+            self.queue.push(fragment, v.attrs.draw, ((offset + i, mask), kind), colors);
+            e = [e[0] + step[0], e[1] + step[1], e[2] + step[2]];
+        }
+    }
+}
+
+/// Triangle `id`, from its slot of the `recent` ones unless that holds another.
+#[inline(always)]
+fn look_up<'r, 't, V: Varyings>(
+    recent: &'r mut [Option<Visible<'t, V>>; RECENT],
+    triangle: &impl Fn(u32) -> (&'t TriangleSetup, Interpolants<V>),
+    id: u32,
+) -> &'r Visible<'t, V> {
+    let slot = &mut recent[id as usize % RECENT];
+    if slot.as_ref().is_none_or(|v| v.id != id) {
+        *slot = Some(Visible::new(id, triangle(id)));
+    }
+    slot.as_ref().expect("just looked up")
+}
+
+impl<V: Varyings, D> Queue<V, D> {
+    /// Queues `fragment` of draw `draw` for `target`, shading the batch first when it is full
+    /// or for another draw.
+    #[inline(always)]
+    fn push<'t, S: Shader<Varyings = V> + 't>(
+        &mut self,
+        fragment: Fragment<V>,
+        draw: u32,
+        (target, kind): (Target, Kind),
+        colors: &mut Colors<'_>,
+    ) where
+        D: Fn(u32) -> &'t S,
+    {
         // Built only for the first fragment: a batch is several hundred bytes to copy.
         let b = match &mut self.batches[kind as usize] {
             Some(b) => b,
@@ -320,22 +394,11 @@ where
         b.len += 1;
     }
 
-    /// The fragment of triangle `id` at sub-pixel point `at` of pixel `xy`, and its draw; the
-    /// triangle is looked up unless its slot of the recent ones holds it.
-    #[inline(always)]
-    fn fragment(&mut self, id: u32, at: [i64; 2], (xy, coverage): ((u32, u32), u32)) -> (Fragment<S::Varyings>, u32) {
-        let shows = |slot: &Option<Visible<'t, S::Varyings>>| slot.as_ref().is_some_and(|v| v.id == id);
-        let slot = &mut self.recent[id as usize % RECENT];
-        if !shows(slot) {
-            *slot = Some(Visible::new(id, (self.triangle)(id)));
-        }
-        let v = slot.as_ref().expect("just looked up");
-        let e = v.edges.map(|edge| edge.at(at[0], at[1]));
-        (fragment_at::<S>((v.tri, &v.attrs), e, xy, coverage), v.attrs.draw)
-    }
-
     /// Shades the queued fragments and writes their colours.
-    fn flush(&mut self, colors: &mut Colors<'_>) {
+    fn flush<'t, S: Shader<Varyings = V> + 't>(&mut self, colors: &mut Colors<'_>)
+    where
+        D: Fn(u32) -> &'t S,
+    {
         for (b, kind) in self.batches.iter_mut().zip([Kind::Whole, Kind::Part]) {
             if let Some(b) = b.as_mut() {
                 self.shaded += b.flush((self.shader)(b.draw), colors, kind);

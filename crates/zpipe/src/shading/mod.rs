@@ -133,10 +133,17 @@ impl<S: Surface> Shader for PerPixel<S> {
 
     /// Eight pixels at a time; the same bits as [`PerPixel::fragment`] per pixel.
     fn fragments(&self, fragments: &[Fragment<SurfacePoint>], colors: &mut [Vec3]) {
-        for (batch, out) in fragments.chunks(LANES).zip(colors.chunks_mut(LANES)) {
-            let p = V3::<f32x8>::gather(batch, |f| f.varyings.position);
-            let n = V3::<f32x8>::gather(batch, |f| f.varyings.normal).normalize();
-            self.surface.shade(p, n).saturate().scatter(out);
+        let shade = |p, n: V3<f32x8>| self.surface.shade(p, n.normalize()).saturate();
+        let ((full, rest), (out, rest_out)) = (fragments.as_chunks::<LANES>(), colors.as_chunks_mut::<LANES>());
+        for (batch, out) in full.iter().zip(out) {
+            let (p, n) = V3::gather_pairs(batch, |f| {
+                let (p, n) = (f.varyings.position, f.varyings.normal);
+                [p.x, p.y, p.z, n.x, n.y, n.z]
+            });
+            shade(p, n).scatter_lanes(out);
+        }
+        if !rest.is_empty() {
+            shade(V3::gather(rest, |f| f.varyings.position), V3::gather(rest, |f| f.varyings.normal)).scatter(rest_out);
         }
     }
 }

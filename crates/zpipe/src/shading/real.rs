@@ -9,7 +9,8 @@
 
 use std::ops::{Add, Mul, Sub};
 
-use wide::{f32x8, i32x8};
+use wide::bytemuck::cast;
+use wide::{f32x4, f32x8, i32x8};
 
 /// Lanes processed at once by the SIMD shaders.
 pub const LANES: usize = 8;
@@ -326,12 +327,41 @@ impl V3<f32x8> {
         Self { x, y, z }
     }
 
+    /// Two vectors of each of a full batch of items, `f(item)` = the six floats of both, into
+    /// eight lanes each: read as two rows of four (the first four floats and the last four)
+    /// and transposed four lanes at a time, with no test per lane.
+    #[inline]
+    #[must_use]
+    pub fn gather_pairs<T>(items: &[T; LANES], f: impl Fn(&T) -> [f32; 6]) -> (Self, Self) {
+        let rows = items.each_ref().map(f);
+        let half = |h: usize, from: usize| {
+            f32x4::transpose(std::array::from_fn(|i| f32x4::from(std::array::from_fn(|k| rows[4 * h + i][from + k]))))
+        };
+        let ([a0, a1, a2, _], [b0, b1, b2, _]) = (half(0, 0), half(1, 0));
+        let ([_, c0, c1, c2], [_, d0, d1, d2]) = (half(0, 2), half(1, 2));
+        let join = |lo, hi| cast::<[f32x4; 2], f32x8>([lo, hi]);
+        (
+            Self { x: join(a0, b0), y: join(a1, b1), z: join(a2, b2) },
+            Self { x: join(c0, d0), y: join(c1, d1), z: join(c2, d2) },
+        )
+    }
+
     /// The first `out.len()` lanes (at most eight) as vectors.
     #[inline]
     pub fn scatter(&self, out: &mut [glam::Vec3]) {
         let (x, y, z) = (self.x.to_array(), self.y.to_array(), self.z.to_array());
         for (i, c) in out.iter_mut().take(LANES).enumerate() {
             *c = glam::Vec3::new(x[i], y[i], z[i]);
+        }
+    }
+
+    /// [`V3::scatter`] of all eight lanes, transposed four at a time.
+    #[inline]
+    pub fn scatter_lanes(&self, out: &mut [glam::Vec3; LANES]) {
+        let [x, y, z] = [self.x, self.y, self.z].map(cast::<f32x8, [f32x4; 2]>);
+        for (h, out) in out.chunks_exact_mut(4).enumerate() {
+            let rows = f32x4::transpose([x[h], y[h], z[h], f32x4::ZERO]);
+            out.iter_mut().zip(rows).for_each(|(o, r)| *o = glam::Vec3::from_slice(&r.to_array()[..3]));
         }
     }
 }
