@@ -57,11 +57,10 @@ fn passes(depth_mode: DepthMode, depth: f32, stored: f32) -> bool {
     depth_mode.passes(depth, stored)
 }
 
-/// Visibility pass: if the fragment of `tri` with edge values `e` passes the depth test,
-/// write its depth and record `id` as the triangle the pixel shows.
+/// Visibility pass: if a fragment of triangle `id` at `depth` passes the depth test, write
+/// its depth and record `id` as the triangle the pixel shows.
 #[inline]
-pub fn resolve_visibility(tri: &TriangleSetup, e: [i64; 3], id: u32, depth_mode: DepthMode, pixel: PixelMut<'_>) {
-    let depth = tri.depth_at(e);
+pub fn resolve_visibility(depth: f32, id: u32, depth_mode: DepthMode, pixel: PixelMut<'_>) {
     if passes(depth_mode, depth, *pixel.depth) {
         *pixel.visibility = id;
         if depth_mode.write {
@@ -183,7 +182,7 @@ pub fn fragment_op<S: Shader>(
             u64::from(shade_forward(shader, (tri, attrs), (e, at), (xy, 1 << s), depth, pixel))
         }
         None => {
-            resolve_visibility(tri, e, id, depth, pixel);
+            resolve_visibility(tri.depth_at(e), id, depth, pixel);
             0
         }
     }

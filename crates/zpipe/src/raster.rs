@@ -170,10 +170,11 @@ pub fn resolve_sample_visibility(
             _ => {}
         }
     }
-    // A sample's triangle differs from `tri` only in its vertices and box, so `tri`'s depths
-    // and `1 / area` turn the sample's edge values into its depth.
+    // A sample's triangle differs from `tri` only in its vertices and box (not in its edges'
+    // slopes and minimums), so `tri`'s depth turns the sample's edge values into its depth.
+    let depth = tri.edge_depth();
     rasterize_samples(tri, pattern, tile, |_, e, _, sample| {
-        fragment::resolve_visibility(tri, e, id, depth_mode, sample)
+        fragment::resolve_visibility(depth.at(e), id, depth_mode, sample)
     });
 }
 

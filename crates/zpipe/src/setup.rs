@@ -253,17 +253,38 @@ impl TriangleSetup {
     #[inline]
     #[must_use]
     pub fn depth_at(&self, e: [i64; 3]) -> f32 {
-        let min = self.depth_minimums();
-        clamp_depth(self.depth.at((e[0] - min[0]) as f32, (e[1] - min[1]) as f32))
+        self.edge_depth().at(e)
     }
 
-    /// The fill-rule minimums of edges 0 and 1, which [`DepthPlane`] takes off their values.
+    /// [`TriangleSetup::depth_at`] for many samples: the edges' minimums worked out once.
     #[inline]
     #[must_use]
-    pub fn depth_minimums(&self) -> [i64; 2] {
-        let v = [self.vertex(0), self.vertex(1), self.vertex(2)];
-        [Edge::new(v[1], v[2]).min, Edge::new(v[2], v[0]).min]
+    pub fn edge_depth(&self) -> EdgeDepth {
+        EdgeDepth { plane: self.depth, min: depth_minimums([0, 1, 2].map(|i| self.vertex(i))) }
     }
+}
+
+/// A triangle's window depth from its raw edge values: its [`DepthPlane`] and the fill-rule
+/// minimums of edges 0 and 1 that the plane takes off them.
+#[derive(Clone, Copy, Debug)]
+pub struct EdgeDepth {
+    plane: DepthPlane,
+    min: [i64; 2],
+}
+
+impl EdgeDepth {
+    /// The depth where the edge values are `e`, clamped to [0, 1].
+    #[inline]
+    #[must_use]
+    pub fn at(&self, e: [i64; 3]) -> f32 {
+        clamp_depth(self.plane.at((e[0] - self.min[0]) as f32, (e[1] - self.min[1]) as f32))
+    }
+}
+
+/// The fill-rule minimums of edges 0 and 1 of the triangle with (positive-order) vertices `v`.
+#[inline]
+fn depth_minimums([a, b, c]: [FixedPoint; 3]) -> [i64; 2] {
+    [Edge::new(b, c).min, Edge::new(c, a).min]
 }
 
 impl<V> Interpolants<V> {
@@ -415,7 +436,9 @@ pub fn positive_order<T>([a, b, c]: [T; 3], front_facing: bool) -> [T; 3] {
 
 /// The set-up of one triangle of a primitive that faces `front_facing`, unless its own
 /// snapped area is zero or disagrees with that facing, or it covers no pixel centre.
-#[inline]
+/// Always inlined into its two callers: as a call, the set-up it returns goes through
+/// memory (Igea: about 15 M instructions a frame more).
+#[inline(always)]
 fn setup_triangle(
     positions: [FixedPoint; 3],
     depth: [f32; 3],
@@ -437,11 +460,7 @@ fn setup_triangle(
         vertices,
         bbox,
         inv_area,
-        depth: DepthPlane::new(
-            positive_order(depth, front_facing),
-            inv_area,
-            [Edge::new(b, c).min, Edge::new(c, a).min],
-        ),
+        depth: DepthPlane::new(positive_order(depth, front_facing), inv_area, depth_minimums([a, b, c])),
     })
 }
 
