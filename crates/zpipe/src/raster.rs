@@ -159,15 +159,13 @@ pub fn resolve_sample_visibility(
         // (four with one sample, two with two) can reach past the tile's pixels.
         let width = tile.rect.x1 - tile.rect.x0;
         let args = (tri, rect, id, depth_mode, pattern);
-        match tile.samples {
-            1 if width.is_multiple_of(4) => return resolve_lanes::<1, false>(args, tile),
-            1 => return resolve_lanes::<1, true>(args, tile),
-            2 if width.is_multiple_of(2) => return resolve_lanes::<2, false>(args, tile),
-            2 => return resolve_lanes::<2, true>(args, tile),
-            4 => return resolve_lanes::<4, false>(args, tile),
-            8 => return resolve_lanes::<8, false>(args, tile),
-            16 => return resolve_lanes::<16, false>(args, tile),
-            _ => {}
+        let done = if depth_mode == DepthMode::LESS_WRITE {
+            resolve_lanes_for::<true>(args, width, tile)
+        } else {
+            resolve_lanes_for::<false>(args, width, tile)
+        };
+        if done {
+            return;
         }
     }
     // A sample's triangle differs from `tri` only in its vertices and box (not in its edges'
@@ -176,6 +174,27 @@ pub fn resolve_sample_visibility(
     rasterize_samples(tri, pattern, tile, |_, e, _, sample| {
         fragment::resolve_visibility(depth.at(e), id, depth_mode, sample)
     });
+}
+
+/// The arguments of [`resolve_lanes`].
+type LaneArgs<'a> = (&'a TriangleSetup, PixelRect, u32, DepthMode, SamplePattern);
+
+/// [`resolve_lanes`] for the tile's sample count, if it has a lane loop; `Z_BUFFER` says the
+/// depth mode is [`DepthMode::LESS_WRITE`], so that the loop has no test of it (5 of 38
+/// instructions a group). A tile `width` pixels wide.
+#[inline(always)]
+fn resolve_lanes_for<const Z_BUFFER: bool>(args: LaneArgs<'_>, width: u32, tile: &mut Tile<'_>) -> bool {
+    match tile.samples {
+        1 if width.is_multiple_of(4) => resolve_lanes::<1, false, Z_BUFFER>(args, tile),
+        1 => resolve_lanes::<1, true, Z_BUFFER>(args, tile),
+        2 if width.is_multiple_of(2) => resolve_lanes::<2, false, Z_BUFFER>(args, tile),
+        2 => resolve_lanes::<2, true, Z_BUFFER>(args, tile),
+        4 => resolve_lanes::<4, false, Z_BUFFER>(args, tile),
+        8 => resolve_lanes::<8, false, Z_BUFFER>(args, tile),
+        16 => resolve_lanes::<16, false, Z_BUFFER>(args, tile),
+        _ => return false,
+    }
+    true
 }
 
 /// [`resolve_sample_visibility`] over `rect` in `i32x4` lane groups, for a triangle small
@@ -192,10 +211,11 @@ pub fn resolve_sample_visibility(
 /// pixels, which a group reaches in a border tile whose width is not a multiple of a group:
 /// there the triangle may go on beyond the image, and the padding must stay untouched.
 #[inline(never)]
-fn resolve_lanes<const N: usize, const PAST_TILE: bool>(
-    (tri, rect, id, depth_mode, pattern): (&TriangleSetup, PixelRect, u32, DepthMode, SamplePattern),
+fn resolve_lanes<const N: usize, const PAST_TILE: bool, const Z_BUFFER: bool>(
+    (tri, rect, id, depth_mode, pattern): LaneArgs<'_>,
     tile: &mut Tile<'_>,
 ) {
+    let depth_mode = if Z_BUFFER { DepthMode::LESS_WRITE } else { depth_mode };
     let (pixels_per_group, groups_per_pixel) = ((LANES / N).max(1), (N / LANES).max(1));
     let edges = tri.edges();
     let (lane_x, lane_edge) = lane_constants::<N>(&edges, pattern);
@@ -237,10 +257,12 @@ fn resolve_lanes<const N: usize, const PAST_TILE: bool>(
             // No branch on coverage: along a small triangle's edges it is a coin toss,
             // and a lane group that misses costs less than a mispredicted jump
             // (measured: −3 % per 1-sample frame, −4 % per 4× frame).
-            let covered = outside.simd_gt(i32x4::splat(-1));
+            // All bits set in a lane outside: a shift, not a compare with a constant,
+            // which would hold one more register through the loop.
+            let outside = cast::<i32x4, f32x4>(outside >> SIGN_SHIFT);
             let [e0, e1] = [0, 1].map(|i| e[i].round_float());
             let z = clamp_depth(depth.0 + depth.1[0] * e0 + depth.1[1] * e1);
-            write_visible(group, cast::<i32x4, f32x4>(covered), z, id, depth_mode);
+            write_visible(group, outside, z, id, depth_mode);
             *e = [0, 1, 2].map(|i| e[i] + group_step[i]);
         }
         for lane in &mut lanes[..groups_per_pixel] {
@@ -253,24 +275,25 @@ fn resolve_lanes<const N: usize, const PAST_TILE: bool>(
 /// The constants of [`resolve_lanes`]'s lanes: the pixel (right of the group's first) of each
 /// lane, and per group of a pixel each edge's value at each lane's sample less its value at
 /// the first pixel's centre. Lane `k` of group `j` is sample `(j · LANES + k) mod N` of the
-/// pixel `(j · LANES + k) / N` to the right.
+/// pixel `(j · LANES + k) / N` to the right. `pattern` is the one of `N` samples, so its
+/// offsets are constants here.
 #[inline]
 fn lane_constants<const N: usize>(edges: &[Edge; 3], pattern: SamplePattern) -> LaneConstants {
+    debug_assert_eq!(Some(pattern), SamplePattern::with_count(N as u32));
+    let pattern = SamplePattern::with_count(N as u32).unwrap_or(pattern);
     let lane = |j: usize, k: usize| ((j * LANES + k) / N, (j * LANES + k) % N);
     let lane_x = i32x4::from(LANE_INDEX.map(|k| lane(0, k).0 as i32));
-    let mut offsets = [[0; 2]; MAX_SAMPLES];
-    offsets.iter_mut().zip(pattern.offsets()).for_each(|(o, p)| *o = p);
     let mut lane_edge = [[i32x4::ZERO; 3]; MAX_GROUPS_PER_PIXEL];
     for (j, lane_edge) in lane_edge.iter_mut().enumerate().take((N / LANES).max(1)) {
         let lanes = LANE_INDEX.map(|k| lane(j, k));
-        let pixel = i32x4::from(lanes.map(|(dx, _)| dx as i32 * SUBPIXEL_ONE as i32));
-        // The single sample sits at the centre.
-        let offset = |axis: usize| match N {
-            1 => i32x4::ZERO,
-            _ => i32x4::from(lanes.map(|(_, s)| offsets[s][axis])),
-        };
-        let (x, y) = (pixel + offset(0), offset(1));
-        *lane_edge = edges.map(|e| x * i32x4::splat(e.dx as i32) + y * i32x4::splat(e.dy as i32));
+        // The sub-pixel offset of each lane's sample from the first pixel's centre.
+        let [x, y] = [0, 1].map(|axis| {
+            lanes.map(|(dx, s)| pattern.offset(s)[axis] + if axis == 0 { dx as i32 * SUBPIXEL_ONE as i32 } else { 0 })
+        });
+        *lane_edge = edges.map(|e| {
+            let (dx, dy) = (e.dx as i32, e.dy as i32);
+            i32x4::from(LANE_INDEX.map(|k| x[k] * dx + y[k] * dy))
+        });
     }
     (lane_x, lane_edge)
 }
@@ -288,23 +311,47 @@ fn clamp_depth(z: f32x4) -> f32x4 {
     z.fast_max(f32x4::ZERO).fast_min(f32x4::ONE)
 }
 
-/// The depth test and visibility write of a lane group, for the lanes of `covered` (all
-/// bits set in a covered lane).
+/// The shift of an `i32` lane that spreads its sign bit over it.
+const SIGN_SHIFT: u32 = 31;
+
+/// The depth test and visibility write of a lane group, for the lanes not in `outside` (all
+/// bits set in a lane outside the triangle).
 #[inline]
 fn write_visible(
     (depths, ids): (&mut [f32; LANES], &mut [u32; LANES]),
-    covered: f32x4,
+    outside: f32x4,
     z: f32x4,
     id: u32,
     depth_mode: DepthMode,
 ) {
     let stored = f32x4::from(*depths);
-    // `z < stored` is false for NaN, as in the scalar test.
     debug_assert_ne!(depth_mode.test, DepthTest::Equal, "EQUAL goes sample by sample");
-    let kept = if depth_mode.test == DepthTest::Less { covered & z.simd_lt(stored) } else { covered };
+    if depth_mode == DepthMode::LESS_WRITE {
+        // A lane outside gets a NaN depth (all bits set), which fails `z < stored` as in
+        // the scalar test: the coverage mask is folded into the depth test.
+        let z = z | outside;
+        let kept = z.simd_lt(stored);
+        *depths = nearer(z, stored, kept).to_array();
+        return write_ids(ids, kept, id);
+    }
+    let kept = if depth_mode.test == DepthTest::Less { z.simd_lt(stored) & !outside } else { !outside };
     if depth_mode.write {
         *depths = kept.select(z, stored).to_array();
     }
+    write_ids(ids, kept, id);
+}
+
+/// `kept ? z : stored` for `kept = z < stored`: on x86 `minps`, which returns its second
+/// operand unless the first is less (NaN and equal depths included), so one instruction
+/// instead of a select's three. (NEON's and WebAssembly's minimum return a NaN.)
+#[inline(always)]
+fn nearer(z: f32x4, stored: f32x4, kept: f32x4) -> f32x4 {
+    if cfg!(target_feature = "sse") { z.fast_min(stored) } else { kept.select(z, stored) }
+}
+
+/// Stores `id` in the lanes of `ids` that `kept` has all bits set in.
+#[inline(always)]
+fn write_ids(ids: &mut [u32; LANES], kept: f32x4, id: u32) {
     let visibility = cast::<f32x4, i32x4>(kept).select(i32x4::splat(id as i32), cast(*ids));
     *ids = cast::<i32x4, [u32; LANES]>(visibility);
 }

@@ -73,7 +73,12 @@ type Target = (u32, u32);
 impl<V: Varyings> Batch<V> {
     /// Shades the queued fragments with `shader` and writes their colours; returns how many.
     #[inline]
-    fn flush<S: Shader<Varyings = V>>(&mut self, shader: &S, colors: &mut Colors<'_>, kind: Kind) -> u64 {
+    fn flush<S: Shader<Varyings = V>, const N: usize>(
+        &mut self,
+        shader: &S,
+        colors: &mut Colors<'_, N>,
+        kind: Kind,
+    ) -> u64 {
         let mut shaded = [Vec3::ZERO; LANES];
         shader.fragments(&self.fragments[..self.len], &mut shaded[..self.len]);
         self.targets[..self.len].iter().zip(&shaded).for_each(|(&t, &c)| colors.write(t, c, kind));
@@ -81,26 +86,24 @@ impl<V: Varyings> Batch<V> {
     }
 }
 
-/// Where the colours of a tile's fragments go.
-struct Colors<'a> {
+/// Where the colours of a tile's fragments go: to pixels of `N` samples, or to single
+/// samples when `N` is 1 (a known count, so that a part of a pixel is written without a
+/// loop).
+struct Colors<'a, const N: usize> {
     color: &'a mut [Vec3],
-    /// Colours per sample plane when targets are pixels; 0 when they are single samples.
+    /// Colours per sample plane.
     plane: usize,
-    /// The mask of all samples of a pixel (0 when targets are samples): a pixel whose samples
-    /// all get one colour is stored once and marked uniform.
-    all: u32,
+    /// Per pixel, whether its samples all have one colour, stored once (unused when `N` is 1).
     uniform: &'a mut [bool],
 }
 
-impl Colors<'_> {
-    /// Colours that go to single samples.
-    fn single(color: &mut [Vec3]) -> Colors<'_> {
-        Colors { color, plane: 0, all: 0, uniform: &mut [] }
-    }
+impl<const N: usize> Colors<'_, N> {
+    /// The mask of all samples of a pixel.
+    const ALL: u32 = (1 << N) - 1;
 
     /// Writes `c` to every sample of the pixels (or to the single samples) at `offsets`.
     fn fill(&mut self, offsets: std::ops::Range<usize>, c: Vec3) {
-        if self.plane != 0 {
+        if N > 1 {
             self.uniform[offsets.clone()].fill(true);
         }
         self.color[offsets].fill(c);
@@ -111,12 +114,12 @@ impl Colors<'_> {
     #[inline(always)]
     fn write(&mut self, (offset, mask): Target, c: Vec3, kind: Kind) {
         let offset = offset as usize;
-        if self.plane == 0 {
+        if N == 1 {
             self.color[offset] = c;
             return;
         }
         if kind == Kind::Whole {
-            debug_assert_eq!(mask, self.all);
+            debug_assert_eq!(mask, Self::ALL);
             (self.color[offset], self.uniform[offset]) = (c, true);
             return;
         }
@@ -124,7 +127,7 @@ impl Colors<'_> {
         // sample in it (which gets `c` anyway): no branch per sample.
         self.uniform[offset] = false;
         let home = mask.trailing_zeros() as usize * self.plane + offset;
-        for s in 0..self.all.count_ones() as usize {
+        for s in 0..N {
             self.color[if mask >> s & 1 == 1 { s * self.plane + offset } else { home }] = c;
         }
     }
@@ -212,7 +215,7 @@ where
     fn samples(&mut self, tile: &mut Tile<'_>, s: usize, offset: [i64; 2], background: Option<Vec3>) {
         let (rect, size, samples) = (tile.rect, tile.size as usize, tile.samples);
         let plane = s * tile.plane_len();
-        let mut colors = Colors::single(tile.color);
+        let mut colors = Colors::<1> { color: tile.color, plane: 0, uniform: &mut [] };
         let width = (rect.x1 - rect.x0) as usize;
         for y in rect.y0..rect.y1 {
             let row = (y - rect.y0) as usize * size;
@@ -240,9 +243,9 @@ where
     fn pixels<const N: usize>(&mut self, tile: &mut Tile<'_>, background: Option<Vec3>) {
         debug_assert_eq!(tile.samples, N);
         let (rect, size) = (tile.rect, tile.size as usize);
-        let all = (1u32 << N) - 1;
+        let all = Colors::<N>::ALL;
         let plane = tile.plane_len();
-        let mut colors = Colors { color: tile.color, plane, all, uniform: tile.uniform };
+        let mut colors = Colors::<N> { color: tile.color, plane, uniform: tile.uniform };
         let visibility = &*tile.visibility;
         let width = (rect.x1 - rect.x0) as usize;
         for y in rect.y0..rect.y1 {
@@ -295,12 +298,12 @@ where
 
     /// Shades the samples `target` of pixel `xy` with triangle `id`, or `background`.
     #[inline(always)]
-    fn shade(
+    fn shade<const N: usize>(
         &mut self,
         (id, xy): (u32, (u32, u32)),
         target: (Target, Kind),
         background: Option<Vec3>,
-        colors: &mut Colors<'_>,
+        colors: &mut Colors<'_, N>,
     ) {
         if id != NO_TRIANGLE {
             let centre = [pixel_centre(i64::from(xy.0)), pixel_centre(i64::from(xy.1))];
@@ -319,7 +322,7 @@ where
         xy: (u32, u32),
         offset: u32,
         background: Option<Vec3>,
-        colors: &mut Colors<'_>,
+        colors: &mut Colors<'_, N>,
     ) {
         let mut todo = (1u32 << N) - 1;
         while todo != 0 {
@@ -334,13 +337,13 @@ where
     /// at sub-pixel point `at`, for the samples `target` of each (the offsets follow on).
     /// Edge values step by `dx` from pixel to pixel: exact integers, as if evaluated anew.
     #[inline(always)]
-    fn push(
+    fn push<const N: usize>(
         &mut self,
         id: u32,
         (at, len): ([i64; 2], u32),
         xy: (u32, u32),
         target: (Target, Kind),
-        colors: &mut Colors<'_>,
+        colors: &mut Colors<'_, N>,
     ) {
         let v = look_up(&mut self.recent, &self.triangle, id);
         let mut e = v.edges.map(|edge| edge.at(at[0], at[1]));
@@ -372,12 +375,12 @@ impl<V: Varyings, D> Queue<V, D> {
     /// Queues `fragment` of draw `draw` for `target`, shading the batch first when it is full
     /// or for another draw.
     #[inline(always)]
-    fn push<'t, S: Shader<Varyings = V> + 't>(
+    fn push<'t, S: Shader<Varyings = V> + 't, const N: usize>(
         &mut self,
         fragment: Fragment<V>,
         draw: u32,
         (target, kind): (Target, Kind),
-        colors: &mut Colors<'_>,
+        colors: &mut Colors<'_, N>,
     ) where
         D: Fn(u32) -> &'t S,
     {
@@ -395,7 +398,7 @@ impl<V: Varyings, D> Queue<V, D> {
     }
 
     /// Shades the queued fragments and writes their colours.
-    fn flush<'t, S: Shader<Varyings = V> + 't>(&mut self, colors: &mut Colors<'_>)
+    fn flush<'t, S: Shader<Varyings = V> + 't, const N: usize>(&mut self, colors: &mut Colors<'_, N>)
     where
         D: Fn(u32) -> &'t S,
     {
