@@ -71,6 +71,22 @@ enum Kind {
 type Target = (u32, u32);
 
 impl<V: Varyings> Batch<V> {
+    /// Queues `fragment` for `target`, shading the batch with `shader(self.draw)` first when
+    /// it is full; returns how many fragments that shaded.
+    #[inline(always)]
+    fn push<'t, S: Shader<Varyings = V> + 't, const N: usize>(
+        &mut self,
+        (fragment, target): (Fragment<V>, Target),
+        shader: &impl Fn(u32) -> &'t S,
+        colors: &mut Colors<'_, N>,
+        kind: Kind,
+    ) -> u64 {
+        let shaded = if self.len == LANES { self.flush(shader(self.draw), colors, kind) } else { 0 };
+        (self.fragments[self.len], self.targets[self.len]) = (fragment, target);
+        self.len += 1;
+        shaded
+    }
+
     /// Shades the queued fragments with `shader` and writes their colours; returns how many.
     #[inline]
     fn flush<S: Shader<Varyings = V>, const N: usize>(
@@ -349,11 +365,15 @@ where
         let mut e = v.edges.map(|edge| edge.at(at[0], at[1]));
         let step = v.edges.map(|edge| edge.dx * SUBPIXEL_ONE);
         let ((offset, mask), kind) = target;
+        let fragment = |e, x| fragment_at::<S>((v.tri, &v.attrs), e, (x, xy.1), mask);
+        // The draw, and so the batch, are the run's: worked out once.
+        let (batch, shader) = self.queue.batch(v.attrs.draw, kind, || fragment(e, xy.0), colors);
+        let mut shaded = 0;
         for i in 0..len {
-            let fragment = fragment_at::<S>((v.tri, &v.attrs), e, (xy.0 + i, xy.1), mask);
-            self.queue.push(fragment, v.attrs.draw, ((offset + i, mask), kind), colors);
+            shaded += batch.push((fragment(e, xy.0 + i), (offset + i, mask)), shader, colors, kind);
             e = [e[0] + step[0], e[1] + step[1], e[2] + step[2]];
         }
+        self.queue.shaded += shaded;
     }
 }
 
@@ -372,29 +392,29 @@ fn look_up<'r, 't, V: Varyings>(
 }
 
 impl<V: Varyings, D> Queue<V, D> {
-    /// Queues `fragment` of draw `draw` for `target`, shading the batch first when it is full
-    /// or for another draw.
+    /// The batch for fragments of `kind` of draw `draw`, shaded first if it holds another
+    /// draw's, and the draws' shaders. Built (from the fragment `first` gives) only for the
+    /// first fragment: a batch is several hundred bytes to copy.
     #[inline(always)]
-    fn push<'t, S: Shader<Varyings = V> + 't, const N: usize>(
+    fn batch<'t, S: Shader<Varyings = V> + 't, const N: usize>(
         &mut self,
-        fragment: Fragment<V>,
         draw: u32,
-        (target, kind): (Target, Kind),
+        kind: Kind,
+        first: impl FnOnce() -> Fragment<V>,
         colors: &mut Colors<'_, N>,
-    ) where
+    ) -> (&mut Batch<V>, &D)
+    where
         D: Fn(u32) -> &'t S,
     {
-        // Built only for the first fragment: a batch is several hundred bytes to copy.
         let b = match &mut self.batches[kind as usize] {
             Some(b) => b,
-            batch => batch.insert(Batch { draw, fragments: [fragment; LANES], targets: [(0, 0); LANES], len: 0 }),
+            batch => batch.insert(Batch { draw, fragments: [first(); LANES], targets: [(0, 0); LANES], len: 0 }),
         };
-        if b.draw != draw || b.len == LANES {
+        if b.draw != draw {
             self.shaded += b.flush((self.shader)(b.draw), colors, kind);
             b.draw = draw;
         }
-        (b.fragments[b.len], b.targets[b.len]) = (fragment, target);
-        b.len += 1;
+        (b, &self.shader)
     }
 
     /// Shades the queued fragments and writes their colours.
