@@ -275,8 +275,8 @@ fn resolve_lanes<const N: usize, const PAST_TILE: bool, const Z_BUFFER: bool>(
 /// The constants of [`resolve_lanes`]'s lanes: the pixel (right of the group's first) of each
 /// lane, and per group of a pixel each edge's value at each lane's sample less its value at
 /// the first pixel's centre. Lane `k` of group `j` is sample `(j · LANES + k) mod N` of the
-/// pixel `(j · LANES + k) / N` to the right. `pattern` is the one of `N` samples, so its
-/// offsets are constants here.
+/// pixel `(j · LANES + k) / N` to the right. `pattern` is the one of `N` samples; it is
+/// looked up again by `N`, so that the compiler sees its offsets as constants.
 #[inline]
 fn lane_constants<const N: usize>(edges: &[Edge; 3], pattern: SamplePattern) -> LaneConstants {
     debug_assert_eq!(Some(pattern), SamplePattern::with_count(N as u32));
@@ -287,9 +287,9 @@ fn lane_constants<const N: usize>(edges: &[Edge; 3], pattern: SamplePattern) -> 
     for (j, lane_edge) in lane_edge.iter_mut().enumerate().take((N / LANES).max(1)) {
         let lanes = LANE_INDEX.map(|k| lane(j, k));
         // The sub-pixel offset of each lane's sample from the first pixel's centre.
-        let [x, y] = [0, 1].map(|axis| {
-            lanes.map(|(dx, s)| pattern.offset(s)[axis] + if axis == 0 { dx as i32 * SUBPIXEL_ONE as i32 } else { 0 })
-        });
+        let offsets = lanes.map(|(_, s)| pattern.offset(s));
+        let x = LANE_INDEX.map(|k| lanes[k].0 as i32 * SUBPIXEL_ONE as i32 + offsets[k][0]);
+        let y = offsets.map(|o| o[1]);
         *lane_edge = edges.map(|e| {
             let (dx, dy) = (e.dx as i32, e.dy as i32);
             i32x4::from(LANE_INDEX.map(|k| x[k] * dx + y[k] * dy))
