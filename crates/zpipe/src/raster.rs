@@ -158,7 +158,7 @@ pub fn resolve_sample_visibility(
         // A lane group of a border tile whose width is not a multiple of a group's pixels
         // (four with one sample, two with two) can reach past the tile's pixels.
         let width = tile.rect.x1 - tile.rect.x0;
-        let args = (tri, rect, id, depth_mode, pattern);
+        let args = (tri, rect, id, depth_mode);
         let done = if depth_mode == DepthMode::LESS_WRITE {
             resolve_lanes_for::<true>(args, width, tile)
         } else {
@@ -177,7 +177,7 @@ pub fn resolve_sample_visibility(
 }
 
 /// The arguments of [`resolve_lanes`].
-type LaneArgs<'a> = (&'a TriangleSetup, PixelRect, u32, DepthMode, SamplePattern);
+type LaneArgs<'a> = (&'a TriangleSetup, PixelRect, u32, DepthMode);
 
 /// [`resolve_lanes`] for the tile's sample count, if it has a lane loop; `Z_BUFFER` says the
 /// depth mode is [`DepthMode::LESS_WRITE`], so that the loop has no test of it (5 of 38
@@ -212,13 +212,13 @@ fn resolve_lanes_for<const Z_BUFFER: bool>(args: LaneArgs<'_>, width: u32, tile:
 /// there the triangle may go on beyond the image, and the padding must stay untouched.
 #[inline(never)]
 fn resolve_lanes<const N: usize, const PAST_TILE: bool, const Z_BUFFER: bool>(
-    (tri, rect, id, depth_mode, pattern): LaneArgs<'_>,
+    (tri, rect, id, depth_mode): LaneArgs<'_>,
     tile: &mut Tile<'_>,
 ) {
     let depth_mode = if Z_BUFFER { DepthMode::LESS_WRITE } else { depth_mode };
     let (pixels_per_group, groups_per_pixel) = ((LANES / N).max(1), (N / LANES).max(1));
     let edges = tri.edges();
-    let (lane_x, lane_edge) = lane_constants::<N>(&edges, pattern);
+    let (lane_x, lane_edge) = lane_constants::<N>(&edges);
     // Groups start at multiples of a group's pixels from the tile's left edge, so they never
     // leave a row.
     let x_start = rect.x0 - (rect.x0 - tile.rect.x0) % pixels_per_group as u32;
@@ -275,12 +275,11 @@ fn resolve_lanes<const N: usize, const PAST_TILE: bool, const Z_BUFFER: bool>(
 /// The constants of [`resolve_lanes`]'s lanes: the pixel (right of the group's first) of each
 /// lane, and per group of a pixel each edge's value at each lane's sample less its value at
 /// the first pixel's centre. Lane `k` of group `j` is sample `(j · LANES + k) mod N` of the
-/// pixel `(j · LANES + k) / N` to the right. `pattern` is the one of `N` samples; it is
-/// looked up again by `N`, so that the compiler sees its offsets as constants.
+/// pixel `(j · LANES + k) / N` to the right. The pattern is the one of `N` samples (the only
+/// one there is), found by `N`, so that the compiler sees its offsets as constants.
 #[inline]
-fn lane_constants<const N: usize>(edges: &[Edge; 3], pattern: SamplePattern) -> LaneConstants {
-    debug_assert_eq!(Some(pattern), SamplePattern::with_count(N as u32));
-    let pattern = SamplePattern::with_count(N as u32).unwrap_or(pattern);
+fn lane_constants<const N: usize>(edges: &[Edge; 3]) -> LaneConstants {
+    let pattern = SamplePattern::with_count(N as u32).expect("a pattern for every lane loop's sample count");
     let lane = |j: usize, k: usize| ((j * LANES + k) / N, (j * LANES + k) % N);
     let lane_x = i32x4::from(LANE_INDEX.map(|k| lane(0, k).0 as i32));
     let mut lane_edge = [[i32x4::ZERO; 3]; MAX_GROUPS_PER_PIXEL];

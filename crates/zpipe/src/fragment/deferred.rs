@@ -240,14 +240,9 @@ where
             let mut dx = 0;
             while dx < width {
                 let id = ids[dx * samples];
-                let run = (dx + 1..width).find(|&i| ids[i * samples] != id).unwrap_or(width) - dx;
-                let (x, c) = (rect.x0 + dx as u32, plane + row + dx);
-                if id != NO_TRIANGLE {
-                    let at = [pixel_centre(i64::from(x)) + offset[0], pixel_centre(i64::from(y)) + offset[1]];
-                    self.push(id, (at, run as u32), (x, y), ((c as u32, 1 << s), Kind::Whole), &mut colors);
-                } else if let Some(b) = background {
-                    colors.fill(c..c + run, b);
-                }
+                let run = run_from(dx, width, |i| ids[i * samples] == id);
+                let target = ((plane + row + dx) as u32, 1 << s);
+                self.shade_run((id, run), ((rect.x0 + dx as u32, y), offset), target, background, &mut colors);
                 dx += run;
             }
         }
@@ -278,13 +273,8 @@ where
                     dx += 1;
                     continue;
                 }
-                let run = (dx + 1..width).find(|&i| samples_showing(&pixels[i], id) != all).unwrap_or(width) - dx;
-                if id != NO_TRIANGLE {
-                    let centre = [pixel_centre(i64::from(x)), pixel_centre(i64::from(y))];
-                    self.push(id, (centre, run as u32), (x, y), ((offset, all), Kind::Whole), &mut colors);
-                } else if let Some(b) = background {
-                    colors.fill(offset as usize..offset as usize + run, b);
-                }
+                let run = run_from(dx, width, |i| samples_showing(&pixels[i], id) == all);
+                self.shade_run((id, run), ((x, y), [0, 0]), (offset, all), background, &mut colors);
                 dx += run;
             }
         }
@@ -309,6 +299,26 @@ where
                 }
                 last = id;
             }
+        }
+    }
+
+    /// Shades the samples `target` of the `len` pixels of a row from `xy` (each sample at
+    /// `offset` from its pixel's centre) with triangle `id`, or fills them with `background`.
+    #[inline(always)]
+    fn shade_run<const N: usize>(
+        &mut self,
+        (id, len): (u32, usize),
+        (xy, offset): ((u32, u32), [i64; 2]),
+        target: Target,
+        background: Option<Vec3>,
+        colors: &mut Colors<'_, N>,
+    ) {
+        if id != NO_TRIANGLE {
+            let at = [pixel_centre(i64::from(xy.0)) + offset[0], pixel_centre(i64::from(xy.1)) + offset[1]];
+            self.push(id, (at, len as u32), xy, (target, Kind::Whole), colors);
+        } else if let Some(b) = background {
+            let first = target.0 as usize;
+            colors.fill(first..first + len, b);
         }
     }
 
@@ -376,6 +386,13 @@ where
         }
         self.queue.shaded += shaded;
     }
+}
+
+/// The length of the run of a row's pixels `start..width` that begins at `start` and goes
+/// on while `same(pixel)`.
+#[inline(always)]
+fn run_from(start: usize, width: usize, same: impl Fn(usize) -> bool) -> usize {
+    (start + 1..width).find(|&i| !same(i)).unwrap_or(width) - start
 }
 
 /// Triangle `id`, from its slot of the `recent` ones unless that holds another.
