@@ -1,7 +1,8 @@
 #!/usr/bin/env python3
 """Time zpipe and Mesa llvmpipe on the same scene files, back to back, and print the ratios.
 
-Usage: bench/vs-llvmpipe.py [--rounds 5] [--frames 40] [--threads 2] [--native] [SCENE.toml ...]
+Usage: bench/vs-llvmpipe.py [--rounds 5] [--frames 40] [--threads 2] [--native]
+                            [--binary OTHER_ZPIPE ...] [SCENE.toml ...]
 
 Each round runs `zpipe render S --frames F --threads T --json` and then the shared llvmpipe
 reference (`../shared/reference/ref --scene S --frames F --threads T`) on every scene, so the
@@ -10,7 +11,8 @@ frame time. The machine is shared and noisy: read the ratio, not the absolute nu
 
 `--native` also times zpipe built for this CPU (`RUSTFLAGS="-C target-cpu=native"`, into
 target/native), as llvmpipe compiles its shaders for the CPU it runs on; the default build
-uses only the x86-64 baseline (SSE2).
+uses only the x86-64 baseline (SSE2). `--binary` times another zpipe build in the same rounds
+(an older one, say), one more pair of columns each.
 """
 import os
 import argparse
@@ -51,6 +53,7 @@ def main():
     ap.add_argument("--frames", type=int, default=40)
     ap.add_argument("--threads", type=int, default=2)
     ap.add_argument("--native", action="store_true", help="also time a build for this CPU")
+    ap.add_argument("--binary", action="append", default=[], help="another zpipe build to time beside this one")
     a = ap.parse_args()
     scenes = a.scenes or [str(ROOT / "bench" / "scenes" / f"{s}.toml") for s in DEFAULT_SCENES]
     subprocess.run(["cargo", "build", "--release", "-q", "-p", "zpipe-cli"], check=True, cwd=ROOT)
@@ -60,6 +63,8 @@ def main():
         subprocess.run(["cargo", "build", "--release", "-q", "-p", "zpipe-cli", "--target-dir", NATIVE_DIR],
                        check=True, cwd=ROOT, env=env)
         binaries.append(NATIVE_DIR / "release" / "zpipe")
+    binaries += [pathlib.Path(b) for b in a.binary]
+    labels = ["zpipe", *(["zpipe native"] if a.native else []), *a.binary]
     times = {s: [[] for _ in range(len(binaries) + 1)] for s in scenes}
     for r in range(a.rounds):
         for s in scenes:
@@ -67,14 +72,12 @@ def main():
                 times[s][b].append(time_zpipe(binary, s, a.frames, a.threads))
             times[s][-1].append(time_llvmpipe(s, a.frames, a.threads))
         print(f"round {r + 1}/{a.rounds} done", file=sys.stderr)
-    native = " | zpipe native ms | ratio" if a.native else ""
-    print(f"| scene | zpipe ms | llvmpipe ms | ratio{native} |  ({a.threads} threads, {a.frames} frames, "
-          f"median of {a.rounds} rounds)")
-    print("| --- | --- | --- | --- |" + (" --- | --- |" if a.native else ""))
+    columns = "".join(f" {label} ms | ratio |" for label in labels)
+    print(f"| scene | llvmpipe ms |{columns}  ({a.threads} threads, {a.frames} frames, median of {a.rounds} rounds)")
+    print("| --- | --- |" + " --- | --- |" * len(labels))
     for s in scenes:
         *z, l = (statistics.median(t) for t in times[s])
-        row = f"| {pathlib.Path(s).stem} | {z[0]:.2f} | {l:.2f} | {z[0] / l:.2f} |"
-        print(row + (f" {z[1]:.2f} | {z[1] / l:.2f} |" if a.native else ""))
+        print(f"| {pathlib.Path(s).stem} | {l:.2f} |" + "".join(f" {t:.2f} | {t / l:.2f} |" for t in z))
 
 
 if __name__ == "__main__":

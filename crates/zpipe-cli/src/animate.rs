@@ -16,7 +16,7 @@ use zpipe::{Animation, MemoryEstimate, Orbit, Scene, SceneRenderer};
 use zpipe_io::animation::{Format, MAX_GIF_FPS, Movie, Writer};
 
 use crate::args::AnimateArgs;
-use crate::input;
+use crate::{input, pool};
 
 /// The scene animated without an input (also in the repository as
 /// `examples/turntable/cube.toml`).
@@ -44,7 +44,7 @@ pub fn run(args: &AnimateArgs) -> Result<(), Failure> {
     let format = Format::for_path(&args.output).map_err(Failure::Usage)?;
     let threads = args.threads.map_or_else(rayon::current_num_threads, usize::from);
     let runtime = |e: String| Failure::Runtime(e);
-    let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().map_err(|e| runtime(e.to_string()))?;
+    let pool = pool::build(threads).map_err(|e| runtime(e.to_string()))?;
     let mut scene = input::scene_or(&args.scene, cube_scene).map_err(|e| runtime(e.to_string()))?;
     scene.animation = animation(args, scene.animation);
     let batch = u32::try_from(threads * FRAMES_PER_WORKER).unwrap_or(u32::MAX);

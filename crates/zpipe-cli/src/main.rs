@@ -5,6 +5,7 @@
 mod animate;
 mod args;
 mod input;
+mod pool;
 mod render;
 mod report;
 mod view;

@@ -6,13 +6,13 @@ use zpipe::budget::Bytes;
 use zpipe::{MemoryEstimate, Rasterizer, SceneRenderer};
 
 use crate::args::RenderArgs;
-use crate::input;
 use crate::report::{FrameSample, Report};
+use crate::{input, pool};
 
 /// Renders what `args` describe; the error is the one line to print.
 pub fn run(args: &RenderArgs) -> Result<(), String> {
     let threads = args.threads.map_or_else(rayon::current_num_threads, usize::from);
-    let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().map_err(|e| e.to_string())?;
+    let pool = pool::build(threads).map_err(|e| e.to_string())?;
     let scene = input::scene(&args.scene).map_err(|e| e.to_string())?;
     check_memory(&scene, args.scene.memory_limit)?;
     let rasterizer = if args.rasterizer == "reference" { Rasterizer::Reference } else { Rasterizer::Tiled };

@@ -135,6 +135,8 @@ fn the_image_does_not_depend_on_threads_or_tile_size() {
     let one = render(&["--threads", "1"], "1.png");
     assert_eq!(one, render(&["--threads", "2", "--tile-size", "16"], "2.png"));
     assert_eq!(one, render(&["--threads", "3", "--tile-size", "128"], "3.png"));
+    // As many workers as CPUs, each pinned to one of them.
+    assert_eq!(one, render(&[], "all.png"));
     assert_eq!(one, render(&["--rasterizer", "reference"], "ref.png"));
 }
 
