@@ -10,7 +10,7 @@ use glam::{Mat3, Vec3, Vec4};
 use zpipe::bin::{Bins, TileGrid};
 use zpipe::camera::Camera;
 use zpipe::clip::ClipVolume;
-use zpipe::framebuffer::{Framebuffer, PixelRect, Tile};
+use zpipe::framebuffer::{Framebuffer, MIN_TRIANGLE_ID, PixelRect, Tile};
 use zpipe::mesh::Vertex;
 use zpipe::raster;
 use zpipe::samples::SamplePattern;
@@ -120,7 +120,7 @@ fn rasterize(c: &mut Criterion) {
                 for (id, tri) in tris.iter().enumerate() {
                     raster::resolve_sample_visibility(
                         tri,
-                        id as u32,
+                        MIN_TRIANGLE_ID + id as u32,
                         DepthMode::LESS_WRITE,
                         SamplePattern::SINGLE,
                         tile,

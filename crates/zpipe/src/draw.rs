@@ -21,7 +21,7 @@ use rayon::prelude::*;
 use crate::Error;
 use crate::bin::{Bins, TileGrid};
 use crate::clip::{Classification, ClipVolume, classify, clip_triangle};
-use crate::framebuffer::{Framebuffer, Tile};
+use crate::framebuffer::{Framebuffer, MAX_TRIANGLE_ID, MIN_TRIANGLE_ID, NO_TRIANGLE, Tile};
 pub use crate::pass::{Draw, Order, Pass, PassStats, SharedPositions, TriangleRef, VertexBuffer};
 use crate::samples::Viewport;
 use crate::setup::{SetUp, setup_mesh_triangle, setup_polygon};
@@ -64,6 +64,20 @@ enum Span {
     Draw { draw: u32, start: usize, end: usize },
     /// Entries `start..end` of an explicit order.
     Refs { start: usize, end: usize },
+}
+
+/// The triangles per chunk of a draw (or an explicit order) of `len` triangles.
+fn chunk_size(len: usize) -> usize {
+    len.div_ceil(MIN_CHUNKS_PER_DRAW).clamp(MIN_TRIANGLES_PER_CHUNK, TRIANGLES_PER_CHUNK)
+}
+
+/// The chunks [`Pipeline::run`] cuts `pass` into.
+pub(crate) fn chunk_count<S: Shader>(pass: &Pass<'_, S>) -> usize {
+    let chunks = |len: usize| len.div_ceil(chunk_size(len));
+    match pass.order {
+        Order::Submission => pass.draws.iter().map(|d| chunks(d.triangles.len())).sum(),
+        Order::Explicit(refs) => chunks(refs.len()),
+    }
 }
 
 /// One chunk of triangle processing, kept from frame to frame.
@@ -167,7 +181,7 @@ impl<V: Varyings> Pipeline<V> {
             used += 1;
         };
         let split = |len: usize| {
-            let size = len.div_ceil(MIN_CHUNKS_PER_DRAW).clamp(MIN_TRIANGLES_PER_CHUNK, TRIANGLES_PER_CHUNK);
+            let size = chunk_size(len);
             (0..len).step_by(size).map(move |s| (s, (s + size).min(len)))
         };
         match pass.order {
@@ -223,13 +237,14 @@ impl<V: Varyings> Pipeline<V> {
         let interpolants =
             |set_up: &SetUp<V>, t: usize| gather_interpolants(pass, |d| shaded(pass, &self.shaded, d), set_up, t);
         let triangle = |id: u32| {
-            let (set_up, i) = (&chunks[(id >> ID_INDEX_BITS) as usize].set_up, (id & ID_INDEX_MASK) as usize);
+            let (c, i) = chunk_and_index(id);
+            let set_up = &chunks[c].set_up;
             (&set_up.triangles[i], interpolants(set_up, i))
         };
         let prefetching = self.set_up_count() >= PREFETCH_MIN_TRIANGLES;
         let prefetch = |id: u32, stage| {
-            if let Some(chunk) = chunks.get((id >> ID_INDEX_BITS) as usize) {
-                let t = (id & ID_INDEX_MASK) as usize;
+            let (c, t) = chunk_and_index(id);
+            if let Some(chunk) = chunks.get(c) {
                 prefetch_interpolants(pass, |d| shaded(pass, &self.shaded, d), &chunk.set_up, (t, stage));
             }
         };
@@ -326,11 +341,26 @@ const PREFETCH_AHEAD: usize = 4;
 const ID_INDEX_BITS: u32 = 16;
 const ID_INDEX_MASK: u32 = (1 << ID_INDEX_BITS) - 1;
 
-/// The visibility id of triangle `index` of chunk `chunk`. A chunk of [`TRIANGLES_PER_CHUNK`]
-/// triangles sets up at most `(MAX_POLYGON − 2)` times as many, well below `2^16`.
+/// The most chunks a pass can have, so that their ids stay at most [`MAX_TRIANGLE_ID`]:
+/// 32,512. A draw takes one chunk per [`TRIANGLES_PER_CHUNK`] triangles (more when it is
+/// small, at least one), so a pass holds that many draws, or 66 million triangles in draws
+/// of 16,384 or more.
+pub const MAX_CHUNKS: usize = ((MAX_TRIANGLE_ID - MIN_TRIANGLE_ID) >> ID_INDEX_BITS) as usize + 1;
+
+/// The visibility id of triangle `index` of chunk `chunk`: chunks are numbered in drawing
+/// order, and so are their set-up triangles, so ids grow in drawing order, from
+/// [`MIN_TRIANGLE_ID`] (whose index bits are 0). A chunk of [`TRIANGLES_PER_CHUNK`] triangles
+/// sets up at most `(MAX_POLYGON − 2)` times as many, well below `2^16`.
 fn triangle_id(chunk: usize, index: usize) -> u32 {
-    debug_assert!(index <= ID_INDEX_MASK as usize && chunk < (1 << (32 - ID_INDEX_BITS)));
-    ((chunk as u32) << ID_INDEX_BITS) | index as u32
+    debug_assert!(index <= ID_INDEX_MASK as usize && chunk < MAX_CHUNKS);
+    MIN_TRIANGLE_ID + ((chunk as u32) << ID_INDEX_BITS | index as u32)
+}
+
+/// The chunk and the index in it of the triangle with visibility id `id`.
+fn chunk_and_index(id: u32) -> (usize, usize) {
+    debug_assert_ne!(id, NO_TRIANGLE);
+    let n = id.wrapping_sub(MIN_TRIANGLE_ID);
+    ((n >> ID_INDEX_BITS) as usize, (n & ID_INDEX_MASK) as usize)
 }
 
 /// A tile before its triangles: the clear, and no visibility from an earlier pass; `forward`

@@ -35,6 +35,21 @@ pub enum Error {
     /// Shared positions that do not match their vertex buffer's triangles.
     #[error("{0} position triangles for a vertex buffer of {1} triangles")]
     SharedPositions(usize, usize),
+    /// A pass of more draws, or triangles, than its visibility ids can number.
+    #[error(
+        "a pass of {draws} draws and {triangles} triangles takes {chunks} chunks of triangles, over the {max} that \
+         a pass can number; draw it in several passes (or fewer, larger draws)"
+    )]
+    PassTooLarge {
+        /// Draws in the pass.
+        draws: usize,
+        /// Triangles submitted.
+        triangles: usize,
+        /// Chunks they take.
+        chunks: usize,
+        /// The most chunks a pass can have.
+        max: usize,
+    },
     /// An explicit triangle order naming a triangle the pass does not have.
     #[error("entry {index} of the triangle order names a triangle the pass does not have")]
     TriangleRef {

@@ -68,7 +68,19 @@ impl PixelRect {
 }
 
 /// The visibility of a pixel that no triangle of the current pass covers.
-pub const NO_TRIANGLE: u32 = u32::MAX;
+///
+/// Below every triangle's id: a pass numbers its triangles up from [`MIN_TRIANGLE_ID`] in
+/// drawing order, so that a sample's newest triangle is its largest id (the raster stage's
+/// lanes keep it with a maximum, [`crate::raster`]).
+pub const NO_TRIANGLE: u32 = 0;
+
+/// The smallest and largest visibility ids of a triangle: the bits of the smallest normal
+/// and the largest finite `f32`. Between them ids compare as floats the way they compare as
+/// integers, which `maxps` needs, and none is a subnormal that a flush-to-zero mode of the
+/// host program would read as zero.
+pub const MIN_TRIANGLE_ID: u32 = f32::MIN_POSITIVE.to_bits();
+/// See [`MIN_TRIANGLE_ID`].
+pub const MAX_TRIANGLE_ID: u32 = f32::MAX.to_bits();
 
 /// Colour (linear RGB, `f32`), window depth and visibility for every pixel of an image.
 #[derive(Clone, Debug)]

@@ -5,6 +5,7 @@
 use std::time::Duration;
 
 use crate::Error;
+use crate::draw::{MAX_CHUNKS, chunk_count};
 use crate::shader::Shader;
 use crate::state::{Clear, RasterState};
 
@@ -153,6 +154,14 @@ pub struct Pass<'a, S: Shader> {
 
 impl<S: Shader> Pass<'_, S> {
     pub(crate) fn validate(&self) -> Result<(), Error> {
+        let chunks = chunk_count(self);
+        if chunks > MAX_CHUNKS {
+            let triangles = match self.order {
+                Order::Submission => self.draws.iter().map(Draw::triangle_count).sum(),
+                Order::Explicit(refs) => refs.len(),
+            };
+            return Err(Error::PassTooLarge { draws: self.draws.len(), triangles, chunks, max: MAX_CHUNKS });
+        }
         let Order::Explicit(refs) = self.order else { return Ok(()) };
         let valid = |r: &TriangleRef| {
             self.draws.get(r.draw as usize).is_some_and(|d| (r.triangle as usize) < d.triangles.len())

@@ -11,11 +11,11 @@
 //! plus the offset through the edge's slopes: the same integers.
 
 use wide::bytemuck::cast;
-use wide::{f32x4, i32x4};
+use wide::{f32x4, i32x4, u32x4};
 
 use crate::fixed::{SUBPIXEL_BITS, SUBPIXEL_ONE, pixel_centre};
 use crate::fragment;
-use crate::framebuffer::{PixelMut, PixelRect, Tile};
+use crate::framebuffer::{MAX_TRIANGLE_ID, MIN_TRIANGLE_ID, PixelMut, PixelRect, Tile};
 use crate::samples::{MAX_SAMPLES, SamplePattern, sample_triangle};
 use crate::setup::{Edge, TriangleSetup};
 use crate::state::{DepthMode, DepthTest};
@@ -133,7 +133,9 @@ pub fn rasterize_pixels(
 }
 
 /// Rasterization fused with the visibility pass: for every sample of `tile` that `tri`
-/// covers and whose depth passes `depth_mode`, stores `id` (and the depth, if written). The
+/// covers and whose depth passes `depth_mode`, stores `id` (and the depth, if written). Ids
+/// must grow from call to call within a tile, as a pass numbers its triangles
+/// ([`NO_TRIANGLE`](crate::framebuffer::NO_TRIANGLE)). The
 /// same result as [`rasterize_samples`] feeding [`fragment::resolve_visibility`], which it
 /// does itself for triangles too large for `i32` lanes and too small to fill them; the others
 /// go four samples at a time (`resolve_lanes`).
@@ -328,9 +330,8 @@ fn write_visible(
     if depth_mode == DepthMode::LESS_WRITE {
         // A lane outside gets a NaN depth (all bits set), which fails `z < stored` as in
         // the scalar test: the coverage mask is folded into the depth test.
-        let z = z | outside;
-        let kept = z.simd_lt(stored);
-        *depths = nearer(z, stored, kept).to_array();
+        let (nearer, kept) = depth_less(z | outside, stored);
+        *depths = nearer.to_array();
         return write_ids(ids, kept, id);
     }
     let kept = if depth_mode.test == DepthTest::Less { z.simd_lt(stored) & !outside } else { !outside };
@@ -340,19 +341,35 @@ fn write_visible(
     write_ids(ids, kept, id);
 }
 
-/// `kept ? z : stored` for `kept = z < stored`: on x86 `minps`, which returns its second
-/// operand unless the first is less (NaN and equal depths included), so one instruction
-/// instead of a select's three. (NEON's and WebAssembly's minimum return a NaN.)
+/// The depth test `z < stored` and the depths it leaves, `kept ? z : stored`. On x86 the
+/// depths are `minps(z, stored)`, which returns its second operand unless the first is less
+/// (NaN and equal depths included): exactly the select, one instruction for three. The test
+/// is then `nearer < stored`, true just where `z` was taken, so that `z` is not needed after
+/// the minimum and need not be copied first (SSE instructions overwrite an operand). NEON's
+/// and WebAssembly's minimum return a NaN, so elsewhere it is the select.
 #[inline(always)]
-fn nearer(z: f32x4, stored: f32x4, kept: f32x4) -> f32x4 {
-    if cfg!(target_feature = "sse") { z.fast_min(stored) } else { kept.select(z, stored) }
+fn depth_less(z: f32x4, stored: f32x4) -> (f32x4, f32x4) {
+    if cfg!(target_feature = "sse") {
+        let nearer = z.fast_min(stored);
+        (nearer, nearer.simd_lt(stored))
+    } else {
+        let kept = z.simd_lt(stored);
+        (kept.select(z, stored), kept)
+    }
 }
 
-/// Stores `id` in the lanes of `ids` that `kept` has all bits set in.
+/// Stores `id` in the lanes of `ids` that `kept` has all bits set in. `id` is above every id
+/// already in the tile (a pass numbers its triangles in drawing order, above
+/// [`NO_TRIANGLE`](crate::framebuffer::NO_TRIANGLE)), so on x86 the select is the maximum of the ids and `kept & id`: as bits
+/// of normal floats ([`MIN_TRIANGLE_ID`]) ids are ordered as integers, and `maxps` takes it
+/// in one instruction where SSE2's integer select takes three and a copy (30 → 28
+/// instructions a lane group).
 #[inline(always)]
 fn write_ids(ids: &mut [u32; LANES], kept: f32x4, id: u32) {
-    let visibility = cast::<f32x4, i32x4>(kept).select(i32x4::splat(id as i32), cast(*ids));
-    *ids = cast::<i32x4, [u32; LANES]>(visibility);
+    debug_assert!((MIN_TRIANGLE_ID..=MAX_TRIANGLE_ID).contains(&id) && ids.iter().all(|&i| i < id));
+    let (id, stored) = (cast::<u32x4, f32x4>(u32x4::splat(id)), cast::<[u32; LANES], f32x4>(*ids));
+    let newest = if cfg!(target_feature = "sse") { (kept & id).fast_max(stored) } else { kept.select(id, stored) };
+    *ids = cast::<f32x4, [u32; LANES]>(newest);
 }
 
 #[cfg(test)]

@@ -140,11 +140,10 @@ where
     S::Vertex: Send + Sync,
 {
     fn draw(&mut self, target: &mut Framebuffer, clear: Clear) -> PassStats {
-        let draws: SmallVec<[Draw<'_, S>; INLINE_DRAWS]> =
-            self.objects.iter().map(|(s, buffer)| Draw::new(s, buffer)).collect();
-        let order = self.painter_order.as_deref().map_or(Order::Submission, Order::Explicit);
-        let pass = Pass { draws: &draws, order, state: self.state, clear: Some(clear) };
-        let mut stats = self.pipeline.run(target, &pass).expect("the painter's order is built from these draws");
+        let (objects, painter_order, state) = (&self.objects, self.painter_order.as_deref(), self.state);
+        let pipeline = &mut self.pipeline;
+        let mut stats = with_pass((objects, painter_order, state), Some(clear), |pass| pipeline.run(target, pass))
+            .expect("a pass validated when the scene was prepared");
         if let Some(overlay) = &mut self.overlay {
             stats += overlay.draw(target);
         }
@@ -176,11 +175,25 @@ impl Overlay {
     /// Draws the edges over `target`. Every line has one colour, so the order of the
     /// triangles cannot matter, even where two pass the test on one sample.
     fn draw(&mut self, target: &mut Framebuffer) -> PassStats {
-        let draws: SmallVec<[Draw<'_, Wireframe>; INLINE_DRAWS]> =
-            self.objects.iter().map(|(s, buffer)| Draw::new(s, buffer)).collect();
-        let pass = Pass { draws: &draws, order: Order::Submission, state: self.state, clear: None };
-        self.pipeline.run(target, &pass).expect("a pass in submission order")
+        let pipeline = &mut self.pipeline;
+        with_pass((&self.objects, None, self.state), None, |pass| pipeline.run(target, pass))
+            .expect("a pass validated when the scene was prepared")
     }
+}
+
+/// A pass's objects, each a shader and its vertex buffer, the order of their triangles if
+/// not submission order, and the state.
+type PassParts<'a, S> = (&'a [(S, VertexBuffer<<S as Shader>::Vertex>)], Option<&'a [TriangleRef]>, RasterState);
+
+/// Calls `f` with the pass that draws `parts` over `clear`.
+fn with_pass<S: Shader, T>(
+    (objects, order, state): PassParts<'_, S>,
+    clear: Option<Clear>,
+    f: impl FnOnce(&Pass<'_, S>) -> T,
+) -> T {
+    let draws: SmallVec<[Draw<'_, S>; INLINE_DRAWS]> = objects.iter().map(|(s, buffer)| Draw::new(s, buffer)).collect();
+    let order = order.map_or(Order::Submission, Order::Explicit);
+    f(&Pass { draws: &draws, order, state, clear })
 }
 
 /// Objects whose draw list a frame keeps on the stack: up to this many, a steady-state
@@ -358,5 +371,11 @@ where
     // The overlay matches the depth of the surface each sample shows, which the painter's
     // algorithm must then write (its last fragment is the one shown, so it writes that).
     let state = if overlay.is_some() { state.with_depth(DepthMode { write: true, ..state.depth }) } else { state };
+    // Every frame draws the same passes: one that the pipeline would refuse is refused here,
+    // before any frame.
+    with_pass((&objects, painter_order.as_deref(), state), None, |pass| pass.validate())?;
+    if let Some(o) = &overlay {
+        with_pass((&o.objects, None, o.state), None, |pass| pass.validate())?;
+    }
     Ok(Box::new(Prepared { objects, painter_order, state, pipeline: Pipeline::new(rasterizer), overlay }))
 }
