@@ -25,7 +25,7 @@ use crate::fixed::pixel_centre;
 use crate::framebuffer::{PixelMut, Tile};
 use crate::raster::{self, PixelCoverage};
 use crate::samples::{MAX_SAMPLES, SamplePattern};
-use crate::setup::{Interpolants, TriangleSetup};
+use crate::setup::{EdgeDepth, Interpolants, TriangleSetup};
 use crate::shader::{Fragment, Shader, Varyings};
 use crate::state::{Antialias, DepthMode};
 
@@ -70,21 +70,19 @@ pub fn resolve_visibility(depth: f32, id: u32, depth_mode: DepthMode, pixel: Pix
 }
 
 /// Forward shading of one sample: the fragment of `tri` at `(x, y)` is depth-tested (early:
-/// shaders cannot write depth) with the depth at the sample's edge values `e`, and shaded
-/// now, at the point whose edge values are `at` (the sample itself, or the pixel centre for
-/// the reference rasterizer's multisampling), for the samples `coverage`; returns whether
-/// the shader ran.
+/// shaders cannot write depth) with `depth`, the depth at the sample, and shaded now, at the
+/// point whose edge values are `at` (the sample itself, or the pixel centre for the
+/// reference rasterizer's multisampling), for the samples `coverage`; returns whether the
+/// shader ran.
 #[inline]
 pub fn shade_forward<S: Shader>(
     shader: &S,
     triangle: Shadeable<'_, S::Varyings>,
-    (e, at): ([i64; 3], [i64; 3]),
+    (depth, at): (f32, [i64; 3]),
     (xy, coverage): ((u32, u32), u32),
     depth_mode: DepthMode,
     pixel: PixelMut<'_>,
 ) -> bool {
-    let tri = triangle.0;
-    let depth = tri.depth_at(e);
     if !passes(depth_mode, depth, *pixel.depth) {
         return false;
     }
@@ -104,17 +102,16 @@ pub fn shade_forward<S: Shader>(
 #[inline]
 pub fn shade_forward_pixel<S: Shader>(
     shader: &S,
-    triangle: Shadeable<'_, S::Varyings>,
+    (triangle, depth): (Shadeable<'_, S::Varyings>, &EdgeDepth),
     (xy, pixel): ((u32, u32), PixelCoverage<'_>),
     depth_mode: DepthMode,
     tile: &mut Tile<'_>,
 ) -> bool {
     let PixelCoverage { centre, samples, covered } = pixel;
-    let tri = triangle.0;
     let mut depths = [0.0; MAX_SAMPLES];
     let mut passed = 0;
     for s in (0..samples.len()).filter(|&s| covered >> s & 1 == 1) {
-        depths[s] = tri.depth_at(samples[s]);
+        depths[s] = depth.at(samples[s]);
         if passes(depth_mode, depths[s], *tile.sample_mut(xy.0, xy.1, s).depth) {
             passed |= 1 << s;
         }
@@ -151,13 +148,17 @@ pub fn shade_triangle<S: Shader>(
     tile: &mut Tile<'_>,
 ) -> u64 {
     let (tri, mut shaded) = (triangle.0, 0);
+    // The fill-rule minimums the depth plane takes off the edge values, once per triangle
+    // and tile rather than per sample.
+    let depth_of = tri.edge_depth();
     if tile.samples > 1 && antialias == Antialias::Msaa {
         raster::rasterize_pixels(tri, pattern, tile, |xy, pixel, tile| {
-            shaded += u64::from(shade_forward_pixel(shader, triangle, (xy, pixel), depth, tile));
+            shaded += u64::from(shade_forward_pixel(shader, (triangle, &depth_of), (xy, pixel), depth, tile));
         });
     } else {
         raster::rasterize_samples(tri, pattern, tile, |xy, e, s, sample| {
-            shaded += u64::from(shade_forward(shader, triangle, (e, e), (xy, 1 << s), depth, sample));
+            let at = (depth_of.at(e), e);
+            shaded += u64::from(shade_forward(shader, triangle, at, (xy, 1 << s), depth, sample));
         });
     }
     shaded
@@ -179,7 +180,7 @@ pub fn fragment_op<S: Shader>(
     match forward {
         Some((shader, attrs)) => {
             let at = if centred { centre_edges(tri, xy) } else { e };
-            u64::from(shade_forward(shader, (tri, attrs), (e, at), (xy, 1 << s), depth, pixel))
+            u64::from(shade_forward(shader, (tri, attrs), (tri.depth_at(e), at), (xy, 1 << s), depth, pixel))
         }
         None => {
             resolve_visibility(tri.depth_at(e), id, depth, pixel);
