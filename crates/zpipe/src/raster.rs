@@ -48,6 +48,15 @@ pub fn rasterize(tri: &TriangleSetup, rect: PixelRect, mut covered: impl FnMut(u
 /// so it fits `i32`, and `i32 → f32` rounds it exactly as `i64 → f32` does.
 const MAX_EXTENT_X8: i32 = 64 << SUBPIXEL_BITS;
 
+/// Whether `tri`'s edge values fit `i32` lanes ([`MAX_EXTENT_X8`]).
+fn fits_lanes(tri: &TriangleSetup) -> bool {
+    let extent = |axis: usize| {
+        let c = tri.vertices.map(|v| v[axis]);
+        c[0].max(c[1]).max(c[2]) - c[0].min(c[1]).min(c[2])
+    };
+    extent(0) <= MAX_EXTENT_X8 && extent(1) <= MAX_EXTENT_X8
+}
+
 /// Triangles that touch at most this many pixels of a tile on each side are tested pixel by
 /// pixel: for them, setting up the lanes costs more than it saves (measured with the `raster`
 /// bench: −40% for 2-pixel triangles).
@@ -82,56 +91,6 @@ pub fn rasterize_samples(
     }
 }
 
-/// The edge values of a pixel's samples, and which of them a triangle covers.
-pub struct PixelCoverage<'a> {
-    /// At the pixel centre.
-    pub centre: [i64; 3],
-    /// At each sample, in pattern order.
-    pub samples: &'a [[i64; 3]],
-    /// The covered samples, bit `s` for sample `s`.
-    pub covered: u32,
-}
-
-/// Calls `covered((x, y), coverage, tile)` once for every pixel of `tile` where `tri` covers a
-/// sample. The centres' edge values are stepped as in [`rasterize`]; a sample's are the
-/// centre's plus its offset through the edges' slopes, set up once per triangle: the
-/// integers [`rasterize_samples`] finds by moving the triangle.
-pub fn rasterize_pixels(
-    tri: &TriangleSetup,
-    pattern: SamplePattern,
-    tile: &mut Tile<'_>,
-    mut covered: impl FnMut((u32, u32), PixelCoverage<'_>, &mut Tile<'_>),
-) {
-    let Some(rect) = tri.bbox.intersect(tile.rect) else { return };
-    let edges = tri.edges();
-    let mut offsets = [[0; 3]; MAX_SAMPLES];
-    for (o, [x, y]) in offsets.iter_mut().zip(pattern.offsets()) {
-        *o = edges.map(|e| e.dx * i64::from(x) + e.dy * i64::from(y));
-    }
-    let offsets = &offsets[..pattern.count()];
-    let step_x = edges.map(|e| e.dx * SUBPIXEL_ONE);
-    let step_y = edges.map(|e| e.dy * SUBPIXEL_ONE);
-    let (cx, cy) = (pixel_centre(i64::from(rect.x0)), pixel_centre(i64::from(rect.y0)));
-    let mut row = edges.map(|e| e.at(cx, cy));
-    let mut at = [[0; 3]; MAX_SAMPLES];
-    for y in rect.y0..rect.y1 {
-        let mut centre = row;
-        for x in rect.x0..rect.x1 {
-            let mut mask = 0;
-            for (s, offset) in offsets.iter().enumerate() {
-                at[s] = [0, 1, 2].map(|i| centre[i] + offset[i]);
-                let inside = edges.iter().zip(at[s]).all(|(edge, e)| edge.covers(e));
-                mask |= u32::from(inside) << s;
-            }
-            if mask != 0 {
-                covered((x, y), PixelCoverage { centre, samples: &at[..offsets.len()], covered: mask }, tile);
-            }
-            centre = [0, 1, 2].map(|i| centre[i] + step_x[i]);
-        }
-        row = [0, 1, 2].map(|i| row[i] + step_y[i]);
-    }
-}
-
 /// Rasterization fused with the visibility pass: for every sample of `tile` that `tri`
 /// covers and whose depth passes `depth_mode`, stores `id` (and the depth, if written). Ids
 /// must grow from call to call within a tile, as a pass numbers its triangles
@@ -148,15 +107,11 @@ pub fn resolve_sample_visibility(
 ) {
     debug_assert_eq!(tile.samples, pattern.count());
     let Some(rect) = tri.bbox.intersect(tile.rect) else { return };
-    let extent = |axis: usize| {
-        let c = tri.vertices.map(|v| v[axis]);
-        c[0].max(c[1]).max(c[2]) - c[0].min(c[1]).min(c[2])
-    };
     let tiny = rect.x1 - rect.x0 <= MAX_SCALAR_SIDE && rect.y1 - rect.y0 <= MAX_SCALAR_SIDE;
     // `EQUAL` (only the wireframe overlay's, which is shaded forward anyway) goes sample by
     // sample: a third depth test in the lane loop costs 2 % of a 4× frame (callgrind).
     let lanes = depth_mode.test != DepthTest::Equal && !tiny;
-    if lanes && extent(0) <= MAX_EXTENT_X8 && extent(1) <= MAX_EXTENT_X8 {
+    if lanes && fits_lanes(tri) {
         // A lane group of a border tile whose width is not a multiple of a group's pixels
         // (four with one sample, two with two) can reach past the tile's pixels.
         let width = tile.rect.x1 - tile.rect.x0;
@@ -372,5 +327,8 @@ fn write_ids(ids: &mut [u32; LANES], kept: f32x4, id: u32) {
     *ids = cast::<f32x4, [u32; LANES]>(newest);
 }
 
+mod pixels;
 #[cfg(test)]
 mod tests;
+
+pub use pixels::{PixelCoverage, rasterize_pixels};
