@@ -92,10 +92,9 @@ pub fn rasterize_samples(
 }
 
 /// Rasterization fused with the visibility pass: for every sample of `tile` that `tri`
-/// covers and whose depth passes `depth_mode`, stores `id` (and the depth, if written). Ids
-/// must grow from call to call within a tile, as a pass numbers its triangles
-/// ([`NO_TRIANGLE`](crate::framebuffer::NO_TRIANGLE)). The
-/// same result as [`rasterize_samples`] feeding [`fragment::resolve_visibility`], which it
+/// covers and whose depth passes `depth_mode`, stores `id` (and the depth, if written);
+/// `id` must be above every id already in the tile, as a pass numbers its triangles
+/// ([`NO_TRIANGLE`](crate::framebuffer::NO_TRIANGLE)). The same result as [`rasterize_samples`] feeding [`fragment::resolve_visibility`], which it
 /// does itself for triangles too large for `i32` lanes and too small to fill them; the others
 /// go four samples at a time (`resolve_lanes`).
 pub fn resolve_sample_visibility(
