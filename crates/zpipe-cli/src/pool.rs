@@ -1,12 +1,13 @@
 //! The worker threads of a command: a rayon pool, each worker pinned to a CPU of its own
 //! when the pool takes every CPU the process may run on.
 //!
-//! Why pin: Linux starts a new thread on the CPU of the thread that wakes it, and moves it
-//! only when its load balancer next runs. On the 2-vCPU machine of `BENCHMARKS.md`, five of
-//! eight unpinned 2-thread runs of the default scene drew their first 2 to 9 frames on one
-//! CPU (3.1 ms a frame instead of 1.8); pinned, none of eight did. A pool smaller than the
-//! CPUs it may use is left to the scheduler: pinning it would crowd every such process, and
-//! every `zpipe` run side by side, onto the first CPUs.
+//! Why pin: Linux may wake a thread on the CPU of the thread that wakes it, and spreads the
+//! two only when its load balancer next runs. On the 2-vCPU machine of `BENCHMARKS.md`, 23 of
+//! 32 unpinned 2-thread runs of the default scene drew some of their first frames at
+//! one-thread speed (3.1 ms a frame instead of 1.8; up to 15 of the first 20); pinned, 2 of
+//! 32 had one such frame. A pool smaller than the CPUs it may use is left to the scheduler:
+//! pinning it would crowd every such process, and every `zpipe` run side by side, onto the
+//! first CPUs.
 
 use core_affinity::CoreId;
 use rayon::{ThreadPool, ThreadPoolBuildError, ThreadPoolBuilder};
