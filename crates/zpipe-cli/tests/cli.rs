@@ -290,6 +290,19 @@ fn a_render_over_the_memory_limit_is_refused_before_it_starts() {
 }
 
 #[test]
+fn a_scene_of_more_objects_than_a_frame_can_number_is_refused_before_it_starts() {
+    let sandbox = Sandbox::new();
+    sandbox.write("triangle.obj", TRIANGLE_OBJ);
+    let objects = "[[object]]\nmesh = \"triangle.obj\"\n".repeat(32_513);
+    sandbox.write("many.toml", &objects);
+    assert_eq!(
+        runtime_error(&sandbox, &["many.toml"]),
+        "the scene's 32513 objects (32513 triangles) take 32513 chunks of triangles, over the 32512 that a frame can \
+         number; merge objects into fewer meshes"
+    );
+}
+
+#[test]
 fn a_mesh_over_the_memory_limit_is_refused_before_it_is_loaded() {
     let sandbox = Sandbox::new();
     let mut grid = String::new();

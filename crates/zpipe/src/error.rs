@@ -76,6 +76,22 @@ pub enum Error {
         /// The material key of the texture, e.g. `height_map`.
         key: &'static str,
     },
+    /// A scene of more objects, or triangles, than one frame can number (its pass would be
+    /// [`Error::PassTooLarge`]).
+    #[error(
+        "the scene's {objects} objects ({triangles} triangles) take {chunks} chunks of triangles, over the {max} \
+         that a frame can number; merge objects into fewer meshes"
+    )]
+    SceneTooLarge {
+        /// Objects in the scene.
+        objects: usize,
+        /// Their triangles.
+        triangles: usize,
+        /// Chunks they take.
+        chunks: usize,
+        /// The most chunks a pass can have.
+        max: usize,
+    },
     /// The wireframe overlay over the wireframe shader, which leaves no surface to draw on.
     #[error("the wireframe overlay draws on a shaded surface, and shader \"wireframe\" draws only edges")]
     OverlayOnWireframe,

@@ -372,10 +372,16 @@ where
     // algorithm must then write (its last fragment is the one shown, so it writes that).
     let state = if overlay.is_some() { state.with_depth(DepthMode { write: true, ..state.depth }) } else { state };
     // Every frame draws the same passes: one that the pipeline would refuse is refused here,
-    // before any frame.
-    with_pass((&objects, painter_order.as_deref(), state), None, |pass| pass.validate())?;
+    // before any frame, in the scene's terms (a draw per object).
+    let in_scene_terms = |e| match e {
+        Error::PassTooLarge { draws, triangles, chunks, max } => {
+            Error::SceneTooLarge { objects: draws, triangles, chunks, max }
+        }
+        e => e,
+    };
+    with_pass((&objects, painter_order.as_deref(), state), None, |pass| pass.validate()).map_err(in_scene_terms)?;
     if let Some(o) = &overlay {
-        with_pass((&o.objects, None, o.state), None, |pass| pass.validate())?;
+        with_pass((&o.objects, None, o.state), None, |pass| pass.validate()).map_err(in_scene_terms)?;
     }
     Ok(Box::new(Prepared { objects, painter_order, state, pipeline: Pipeline::new(rasterizer), overlay }))
 }
