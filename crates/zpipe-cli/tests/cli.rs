@@ -293,12 +293,15 @@ fn a_render_over_the_memory_limit_is_refused_before_it_starts() {
 fn a_scene_of_more_objects_than_a_frame_can_number_is_refused_before_it_starts() {
     let sandbox = Sandbox::new();
     sandbox.write("triangle.obj", TRIANGLE_OBJ);
-    let objects = "[[object]]\nmesh = \"triangle.obj\"\n".repeat(32_513);
-    sandbox.write("many.toml", &objects);
+    // One chunk of triangles per object of one triangle: one too many.
+    let (max, n) = (zpipe::draw::MAX_CHUNKS, zpipe::draw::MAX_CHUNKS + 1);
+    sandbox.write("many.toml", &"[[object]]\nmesh = \"triangle.obj\"\n".repeat(n));
     assert_eq!(
         runtime_error(&sandbox, &["many.toml"]),
-        "the scene's 32513 objects (32513 triangles) take 32513 chunks of triangles, over the 32512 that a frame can \
-         number; merge objects into fewer meshes"
+        format!(
+            "the scene's {n} objects ({n} triangles) take {n} chunks of triangles, over the {max} that a frame can \
+             number; merge objects into fewer meshes"
+        )
     );
 }
 

@@ -114,7 +114,8 @@ impl<V: Varyings> Pipeline<V> {
     /// Runs `pass` into `target`, and says what it did and where the time went.
     ///
     /// # Errors
-    /// [`Error::TriangleRef`] if an explicit order names a triangle the draws do not have.
+    /// [`Error::TriangleRef`] if an explicit order names a triangle the draws do not have,
+    /// [`Error::PassTooLarge`] if its triangles take more than [`MAX_CHUNKS`] chunks.
     pub fn run<S: Shader<Varyings = V>>(
         &mut self,
         target: &mut Framebuffer,
@@ -193,6 +194,7 @@ impl<V: Varyings> Pipeline<V> {
             }
             Order::Explicit(refs) => split(refs.len()).for_each(|(start, end)| push(Span::Refs { start, end })),
         }
+        debug_assert_eq!(used, chunk_count(pass), "the count `Pass::validate` checked");
         self.active_chunks = used;
     }
 
@@ -341,14 +343,12 @@ const PREFETCH_AHEAD: usize = 4;
 const ID_INDEX_BITS: u32 = 16;
 const ID_INDEX_MASK: u32 = (1 << ID_INDEX_BITS) - 1;
 
-/// The most chunks a pass can have, so that their ids stay at most [`MAX_TRIANGLE_ID`]:
-/// 32,512. A draw takes one chunk per [`TRIANGLES_PER_CHUNK`] triangles (more when it is
-/// small, at least one), so a pass holds that many draws, or 66 million triangles in draws
-/// of 16,384 or more.
+/// The most chunks a pass can have, so that ids stay at most [`MAX_TRIANGLE_ID`]: 32,512 draws
+/// of up to 256 triangles (a draw takes 1 chunk, up to 8 below 16,384 triangles, then one per
+/// 2,048), or 66 million triangles in large draws.
 pub const MAX_CHUNKS: usize = ((MAX_TRIANGLE_ID - MIN_TRIANGLE_ID) >> ID_INDEX_BITS) as usize + 1;
 
-/// The visibility id of triangle `index` of chunk `chunk`: chunks are numbered in drawing
-/// order, and so are their set-up triangles, so ids grow in drawing order, from
+/// The visibility id of triangle `index` of chunk `chunk`, growing in drawing order from
 /// [`MIN_TRIANGLE_ID`] (whose index bits are 0). A chunk of [`TRIANGLES_PER_CHUNK`] triangles
 /// sets up at most `(MAX_POLYGON − 2)` times as many, well below `2^16`.
 fn triangle_id(chunk: usize, index: usize) -> u32 {

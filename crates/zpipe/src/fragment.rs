@@ -102,7 +102,7 @@ pub fn shade_forward<S: Shader>(
 #[inline]
 pub fn shade_forward_pixel<S: Shader>(
     shader: &S,
-    (triangle, depth): (Shadeable<'_, S::Varyings>, &EdgeDepth),
+    (triangle, depth_of): (Shadeable<'_, S::Varyings>, &EdgeDepth),
     (xy, pixel): ((u32, u32), PixelCoverage<'_>),
     depth_mode: DepthMode,
     tile: &mut Tile<'_>,
@@ -111,7 +111,7 @@ pub fn shade_forward_pixel<S: Shader>(
     let mut depths = [0.0; MAX_SAMPLES];
     let mut passed = 0;
     for s in (0..samples.len()).filter(|&s| covered >> s & 1 == 1) {
-        depths[s] = depth.at(samples[s]);
+        depths[s] = depth_of.at(samples[s]);
         if passes(depth_mode, depths[s], *tile.sample_mut(xy.0, xy.1, s).depth) {
             passed |= 1 << s;
         }

@@ -76,8 +76,8 @@ pub const NO_TRIANGLE: u32 = 0;
 
 /// The smallest and largest visibility ids of a triangle: the bits of the smallest normal
 /// and the largest finite `f32`. Between them ids compare as floats the way they compare as
-/// integers, which `maxps` needs, and none is a subnormal that a flush-to-zero mode of the
-/// host program would read as zero.
+/// integers, which `maxps` needs, and none is a subnormal that a denormals-are-zero mode
+/// (DAZ) of the host program would read as zero.
 pub const MIN_TRIANGLE_ID: u32 = f32::MIN_POSITIVE.to_bits();
 /// See [`MIN_TRIANGLE_ID`].
 pub const MAX_TRIANGLE_ID: u32 = f32::MAX.to_bits();

@@ -92,11 +92,13 @@ pub fn rasterize_samples(
 }
 
 /// Rasterization fused with the visibility pass: for every sample of `tile` that `tri`
-/// covers and whose depth passes `depth_mode`, stores `id` (and the depth, if written);
-/// `id` must be above every id already in the tile, as a pass numbers its triangles
-/// ([`NO_TRIANGLE`](crate::framebuffer::NO_TRIANGLE)). The same result as [`rasterize_samples`] feeding [`fragment::resolve_visibility`], which it
-/// does itself for triangles too large for `i32` lanes and too small to fill them; the others
-/// go four samples at a time (`resolve_lanes`).
+/// covers and whose depth passes `depth_mode`, stores `id` (and the depth, if written).
+/// `id` must be in [`MIN_TRIANGLE_ID`]`..=`[`MAX_TRIANGLE_ID`] and above every id already in
+/// the tile, as a pass numbers its triangles: the lanes keep the larger id, so a smaller one
+/// would be ignored (checked only by `debug_assert!`). The same result as
+/// [`rasterize_samples`] feeding [`fragment::resolve_visibility`], which it does itself for
+/// triangles too large for `i32` lanes and too small to fill them; the others go four samples
+/// at a time (`resolve_lanes`).
 pub fn resolve_sample_visibility(
     tri: &TriangleSetup,
     id: u32,
@@ -314,10 +316,10 @@ fn depth_less(z: f32x4, stored: f32x4) -> (f32x4, f32x4) {
 
 /// Stores `id` in the lanes of `ids` that `kept` has all bits set in. `id` is above every id
 /// already in the tile (a pass numbers its triangles in drawing order, above
-/// [`NO_TRIANGLE`](crate::framebuffer::NO_TRIANGLE)), so on x86 the select is the maximum of the ids and `kept & id`: as bits
-/// of normal floats ([`MIN_TRIANGLE_ID`]) ids are ordered as integers, and `maxps` takes it
-/// in one instruction where SSE2's integer select takes three and a copy (30 → 28
-/// instructions a lane group).
+/// [`NO_TRIANGLE`](crate::framebuffer::NO_TRIANGLE)), so on x86 the select is the maximum of
+/// the ids and `kept & id`: as bits of normal floats ([`MIN_TRIANGLE_ID`]) ids are ordered as
+/// integers, and `maxps` takes it in one instruction where SSE2's integer select takes three
+/// and a copy (30 → 28 instructions a lane group).
 #[inline(always)]
 fn write_ids(ids: &mut [u32; LANES], kept: f32x4, id: u32) {
     debug_assert!((MIN_TRIANGLE_ID..=MAX_TRIANGLE_ID).contains(&id) && ids.iter().all(|&i| i < id));

@@ -43,7 +43,8 @@ impl SceneRenderer {
     ///
     /// # Errors
     /// [`Error`] for an image size or sample count the pipeline does not support, an unusable
-    /// camera, or an object whose mesh lacks what its normals mode needs.
+    /// camera, an object whose mesh lacks what its normals mode needs, or more objects or
+    /// triangles than a frame can number ([`Error::SceneTooLarge`]).
     pub fn new(scene: &Scene) -> Result<Self, Error> {
         Self::with_options(scene, Rasterizer::Tiled, crate::framebuffer::DEFAULT_TILE_SIZE)
     }

@@ -1,6 +1,5 @@
-//! A pass larger than its visibility ids can number is refused with an error, whole: its
-//! draws each take at least one chunk of triangles, and a pass numbers at most
-//! [`MAX_CHUNKS`] chunks.
+//! A pass larger than its visibility ids can number is refused with an error, whole: a draw
+//! of one triangle takes one chunk of triangles, and a pass numbers at most [`MAX_CHUNKS`].
 
 use glam::{Vec3, Vec4};
 use zpipe::draw::MAX_CHUNKS;
@@ -32,7 +31,7 @@ fn a_pass_of_more_draws_than_ids_can_number_is_refused() {
     let buffer = VertexBuffer::new(corners, vec![[0, 1, 2]]).expect("valid indices");
     let mut pipeline = Pipeline::new(Rasterizer::Tiled);
     // The painter's state: each draw covers the one before, so the pixels show the last,
-    // whose id is the largest a pass gives.
+    // whose id is that of the last chunk a pass can have.
     let mut run = |n: usize| {
         let draws = vec![Draw::new(&White, &buffer); n];
         let pass = Pass { draws: &draws, order: Order::Submission, state: RasterState::PAINTER, clear: None };
