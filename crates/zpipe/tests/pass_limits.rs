@@ -1,39 +1,23 @@
 //! A pass larger than its visibility ids can number is refused with an error, whole: a draw
 //! of one triangle takes one chunk of triangles, and a pass numbers at most [`MAX_CHUNKS`].
 
+mod common;
+
+use common::CoverageCounter;
 use glam::{Vec3, Vec4};
 use zpipe::draw::MAX_CHUNKS;
-use zpipe::{
-    ClipVertex, Draw, Error, Fragment, Framebuffer, Order, Pass, Pipeline, RasterState, Rasterizer, Shader,
-    VertexBuffer,
-};
-
-/// Colours every fragment white.
-struct White;
-
-impl Shader for White {
-    type Vertex = Vec4;
-    type Varyings = ();
-
-    fn vertex(&self, position: &Vec4) -> ClipVertex<()> {
-        ClipVertex { position: *position, varyings: () }
-    }
-
-    fn fragment(&self, _: &Fragment<()>) -> Option<Vec3> {
-        Some(Vec3::ONE)
-    }
-}
+use zpipe::{Draw, Error, Framebuffer, Order, Pass, Pipeline, RasterState, Rasterizer, VertexBuffer};
 
 #[test]
 fn a_pass_of_more_draws_than_ids_can_number_is_refused() {
     // A small triangle in the middle of the image, drawn again and again.
     let corners = vec![Vec4::new(-0.5, -0.5, 0.0, 1.0), Vec4::new(0.5, -0.5, 0.0, 1.0), Vec4::new(0.0, 0.5, 0.0, 1.0)];
     let buffer = VertexBuffer::new(corners, vec![[0, 1, 2]]).expect("valid indices");
-    let mut pipeline = Pipeline::new(Rasterizer::Tiled);
+    let (mut pipeline, white) = (Pipeline::new(Rasterizer::Tiled), CoverageCounter::new(16, 16));
     // The painter's state: each draw covers the one before, so the pixels show the last,
     // whose id is that of the last chunk a pass can have.
     let mut run = |n: usize| {
-        let draws = vec![Draw::new(&White, &buffer); n];
+        let draws = vec![Draw::new(&white, &buffer); n];
         let pass = Pass { draws: &draws, order: Order::Submission, state: RasterState::PAINTER, clear: None };
         let mut framebuffer = Framebuffer::new(16, 16).expect("a valid size");
         pipeline.run(&mut framebuffer, &pass).map(|stats| (stats.triangles, framebuffer.color(8, 8)))
