@@ -66,18 +66,27 @@ enum Span {
     Refs { start: usize, end: usize },
 }
 
-/// The triangles per chunk of a draw (or an explicit order) of `len` triangles.
-fn chunk_size(len: usize) -> usize {
-    len.div_ceil(MIN_CHUNKS_PER_DRAW).clamp(MIN_TRIANGLES_PER_CHUNK, TRIANGLES_PER_CHUNK)
+/// The chunks of a draw (or an explicit order) of `len` triangles, as ranges.
+fn split(len: usize) -> impl Iterator<Item = (usize, usize)> {
+    let size = len.div_ceil(MIN_CHUNKS_PER_DRAW).clamp(MIN_TRIANGLES_PER_CHUNK, TRIANGLES_PER_CHUNK);
+    (0..len).step_by(size).map(move |s| (s, (s + size).min(len)))
+}
+
+/// The spans [`Pipeline::run`] cuts `pass`'s triangle stream into, in order.
+fn spans<'p, S: Shader>(pass: &'p Pass<'_, S>) -> impl Iterator<Item = Span> + 'p {
+    let (draws, refs) = match pass.order {
+        Order::Submission => (pass.draws, 0),
+        Order::Explicit(refs) => (&[][..], refs.len()),
+    };
+    let draws = draws.iter().enumerate().flat_map(|(draw, d)| {
+        split(d.triangles.len()).map(move |(start, end)| Span::Draw { draw: draw as u32, start, end })
+    });
+    draws.chain(split(refs).map(|(start, end)| Span::Refs { start, end }))
 }
 
 /// The chunks [`Pipeline::run`] cuts `pass` into.
 pub(crate) fn chunk_count<S: Shader>(pass: &Pass<'_, S>) -> usize {
-    let chunks = |len: usize| len.div_ceil(chunk_size(len));
-    match pass.order {
-        Order::Submission => pass.draws.iter().map(|d| chunks(d.triangles.len())).sum(),
-        Order::Explicit(refs) => chunks(refs.len()),
-    }
+    spans(pass).count()
 }
 
 /// One chunk of triangle processing, kept from frame to frame.
@@ -172,29 +181,14 @@ impl<V: Varyings> Pipeline<V> {
 
     /// Cuts the pass's triangle stream into chunks, in order.
     fn plan_chunks<S: Shader<Varyings = V>>(&mut self, pass: &Pass<'_, S>) {
-        let chunks = &mut self.chunks;
         let mut used = 0;
-        let mut push = |span| {
-            if chunks.len() == used {
-                chunks.push(Chunk::default());
+        for span in spans(pass) {
+            if self.chunks.len() == used {
+                self.chunks.push(Chunk::default());
             }
-            chunks[used].span = span;
+            self.chunks[used].span = span;
             used += 1;
-        };
-        let split = |len: usize| {
-            let size = chunk_size(len);
-            (0..len).step_by(size).map(move |s| (s, (s + size).min(len)))
-        };
-        match pass.order {
-            Order::Submission => {
-                for (draw, d) in pass.draws.iter().enumerate() {
-                    split(d.triangles.len())
-                        .for_each(|(start, end)| push(Span::Draw { draw: draw as u32, start, end }));
-                }
-            }
-            Order::Explicit(refs) => split(refs.len()).for_each(|(start, end)| push(Span::Refs { start, end })),
         }
-        debug_assert_eq!(used, chunk_count(pass), "the count `Pass::validate` checked");
         self.active_chunks = used;
     }
 
