@@ -386,8 +386,10 @@ fn facing(area: i64, cull: CullMode) -> Option<bool> {
 
 /// Sets up triangle `triangle` of draw `draw`, whose vertices all have code 0, into `out`,
 /// unless it is culled, has no area or covers no pixel centre. Its interpolants stay with
-/// the shaded vertices ([`Source::Mesh`]).
-#[inline]
+/// the shaded vertices ([`Source::Mesh`]). Always inlined into the triangle loop: as a
+/// call, its prologue waited on the vertex loads before it (one thread, Igea 1080p 31.0 →
+/// 29.5 ms; 268.7 → 259.8 M instructions a frame).
+#[inline(always)]
 pub fn setup_mesh_triangle<V>(
     v: [ScreenVertex; 3],
     viewport: Viewport,

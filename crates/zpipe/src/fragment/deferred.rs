@@ -88,7 +88,9 @@ impl<V: Varyings> Batch<V> {
     }
 
     /// Shades the queued fragments with `shader` and writes their colours; returns how many.
-    #[inline]
+    /// Always inlined: with two kinds of batch (MSAA) the compiler made it a call, and the
+    /// shader's batch entry another (4×, one thread: 4.93 → 4.90 ms).
+    #[inline(always)]
     fn flush<S: Shader<Varyings = V>, const N: usize>(
         &mut self,
         shader: &S,
