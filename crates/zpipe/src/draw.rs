@@ -26,7 +26,7 @@ pub use crate::pass::{Draw, Order, Pass, PassStats, SharedPositions, TriangleRef
 use crate::samples::Viewport;
 use crate::setup::{SetUp, setup_mesh_triangle, setup_polygon};
 use crate::shader::{ClipVertex, Shader, Varyings};
-use crate::state::{Antialias, Clear, CullMode, DepthTest};
+use crate::state::{Antialias, Clear, CullMode};
 use crate::vertex::{Screen, ShadedVertices};
 use crate::{fragment, raster, raster_ref, vertex};
 
@@ -124,7 +124,8 @@ impl<V: Varyings> Pipeline<V> {
     ///
     /// # Errors
     /// [`Error::TriangleRef`] if an explicit order names a triangle the draws do not have,
-    /// [`Error::PassTooLarge`] if its triangles take more than [`MAX_CHUNKS`] chunks.
+    /// [`Error::PassTooLarge`] if it resolves visibility (its shader does not discard and its
+    /// depth test is not `EQUAL`) and its triangles take more than [`MAX_CHUNKS`] chunks.
     pub fn run<S: Shader<Varyings = V>>(
         &mut self,
         target: &mut Framebuffer,
@@ -245,10 +246,9 @@ impl<V: Varyings> Pipeline<V> {
             }
         };
         let prefetch = prefetching.then_some(prefetch);
-        // Shaders that may discard are shaded as their fragments arrive, so each triangle
-        // needs its interpolants first; the others only record visibility. So are passes
-        // that test `EQUAL`: they draw over what is there, with no visibility of their own.
-        let forward_shading = S::DISCARDS || depth.test == DepthTest::Equal;
+        // A forward pass needs each triangle's interpolants as it is drawn; the others only
+        // record visibility, and gather them for the triangles a pixel shows.
+        let forward_shading = pass.shades_forward();
         let forward = |set_up: &SetUp<V>, t: usize| forward_shading.then(|| interpolants(set_up, t));
         let background = pass.clear.map(|c| c.color);
         let sampling = (target.sample_pattern(), pass.state.antialias);
@@ -276,10 +276,9 @@ impl<V: Varyings> Pipeline<V> {
                             if let Some(&ahead) = bin.get(k + PREFETCH_AHEAD) {
                                 prefetch_index(&chunk.set_up.triangles, ahead as usize);
                             }
-                            let t = t as usize;
-                            let (tri, id) = (&chunk.set_up.triangles[t], triangle_id(c, t));
+                            let (t, tri) = (t as usize, &chunk.set_up.triangles[t as usize]);
                             let Some(attrs) = forward(&chunk.set_up, t) else {
-                                raster::resolve_sample_visibility(tri, id, depth, pattern, &mut tile);
+                                raster::resolve_sample_visibility(tri, triangle_id(c, t), depth, pattern, &mut tile);
                                 continue;
                             };
                             shaded +=
@@ -301,7 +300,9 @@ impl<V: Varyings> Pipeline<V> {
                 let (mut shaded, image) = (0, target.rect());
                 for (c, chunk) in chunks.iter().enumerate() {
                     for (t, tri) in chunk.set_up.triangles.iter().enumerate() {
-                        let (id, attrs) = (triangle_id(c, t), forward(&chunk.set_up, t));
+                        let attrs = forward(&chunk.set_up, t);
+                        // A forward pass numbers no triangles (it may have more chunks than ids).
+                        let id = if attrs.is_some() { NO_TRIANGLE } else { triangle_id(c, t) };
                         let forward = attrs.as_ref().map(|a| (shader(a.draw), a));
                         for (s, offset) in pattern.offsets().enumerate() {
                             raster_ref::rasterize_sample(tri, offset, image, |x, y, e| {
@@ -337,9 +338,11 @@ const PREFETCH_AHEAD: usize = 4;
 const ID_INDEX_BITS: u32 = 16;
 const ID_INDEX_MASK: u32 = (1 << ID_INDEX_BITS) - 1;
 
-/// The most chunks a pass can have, so that ids stay at most [`MAX_TRIANGLE_ID`]: 32,512 draws
-/// of up to 256 triangles (a draw takes 1 chunk, up to 8 below 16,384 triangles, then one per
-/// 2,048), or 66 million triangles in large draws.
+/// The most chunks a pass that resolves visibility can have, so that ids stay at most
+/// [`MAX_TRIANGLE_ID`]: 32,512 draws of up to 256 triangles (a draw takes 1 chunk, up to 8
+/// below 16,384 triangles, then one per 2,048), or 66 million triangles in large draws. A pass
+/// shaded forward (a shader that may discard, an `EQUAL` depth test) numbers no triangles and
+/// may have more.
 pub const MAX_CHUNKS: usize = ((MAX_TRIANGLE_ID - MIN_TRIANGLE_ID) >> ID_INDEX_BITS) as usize + 1;
 
 /// The visibility id of triangle `index` of chunk `chunk`, growing in drawing order from

@@ -35,7 +35,8 @@ pub enum Error {
     /// Shared positions that do not match their vertex buffer's triangles.
     #[error("{0} position triangles for a vertex buffer of {1} triangles")]
     SharedPositions(usize, usize),
-    /// A pass of more draws, or triangles, than its visibility ids can number.
+    /// A pass that resolves visibility, of more draws or triangles than its visibility ids can
+    /// number (a pass shaded forward numbers none and is never refused so).
     #[error(
         "a pass of {draws} draws and {triangles} triangles takes {chunks} chunks of triangles, over the {max} that \
          a pass can number; draw it in several passes (or fewer, larger draws)"

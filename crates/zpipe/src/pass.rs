@@ -7,7 +7,7 @@ use std::time::Duration;
 use crate::Error;
 use crate::draw::{MAX_CHUNKS, chunk_count};
 use crate::shader::Shader;
-use crate::state::{Clear, RasterState};
+use crate::state::{Clear, DepthTest, RasterState};
 
 /// Vertices and the triangles that index them: the input of vertex processing.
 #[derive(Clone, Debug, PartialEq)]
@@ -153,8 +153,19 @@ pub struct Pass<'a, S: Shader> {
 }
 
 impl<S: Shader> Pass<'_, S> {
+    /// Whether the pass shades fragments as they arrive instead of resolving visibility
+    /// first: shaders that may discard need each triangle's fragments shaded before the
+    /// next triangle's depth test, and an `EQUAL` pass draws over what is there, with no
+    /// visibility of its own. Such a pass numbers no triangles.
+    pub(crate) fn shades_forward(&self) -> bool {
+        S::DISCARDS || self.state.depth.test == DepthTest::Equal
+    }
+
+    /// Refuses a pass the pipeline cannot draw: too many chunks for its visibility ids (only
+    /// a pass that resolves visibility numbers its triangles), or an explicit order that
+    /// names a triangle the draws do not have.
     pub(crate) fn validate(&self) -> Result<(), Error> {
-        let chunks = chunk_count(self);
+        let chunks = if self.shades_forward() { 0 } else { chunk_count(self) };
         if chunks > MAX_CHUNKS {
             let triangles = match self.order {
                 Order::Submission => self.draws.iter().map(Draw::triangle_count).sum(),

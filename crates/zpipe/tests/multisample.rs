@@ -11,7 +11,7 @@ mod common;
 
 use std::sync::{Arc, Mutex};
 
-use common::at_raster;
+use common::{White, at_raster};
 use glam::{DVec3, Vec3, Vec4};
 use zpipe::{
     Antialias, ClipVertex, Draw, Fragment, Framebuffer, Material, Object, Order, Pass, Pipeline, RasterState,
@@ -54,23 +54,6 @@ fn msaa_and_ssaa_agree_on_flat_coloured_scenes() {
         let single = rgb8(&flat_coloured_scene(1, Antialias::Msaa));
         let blended = msaa.iter().zip(&single).filter(|(a, b)| a != b).count();
         assert!(blended > 100, "{samples} samples: only {blended} bytes differ from one sample");
-    }
-}
-
-/// Colours every fragment white, deferred or forward (`DISCARDS`).
-struct White<const DISCARDS: bool>;
-
-impl<const D: bool> Shader for White<D> {
-    type Vertex = Vec4;
-    type Varyings = ();
-    const DISCARDS: bool = D;
-
-    fn vertex(&self, position: &Vec4) -> ClipVertex<()> {
-        ClipVertex { position: *position, varyings: () }
-    }
-
-    fn fragment(&self, _: &Fragment<()>) -> Option<Vec3> {
-        Some(Vec3::ONE)
     }
 }
 

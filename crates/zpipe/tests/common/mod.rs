@@ -188,6 +188,23 @@ pub fn bit_difference(a: &Framebuffer, b: &Framebuffer) -> Option<String> {
     ))
 }
 
+/// Colours every fragment white, deferred or forward (`DISCARDS`).
+pub struct White<const DISCARDS: bool>;
+
+impl<const D: bool> Shader for White<D> {
+    type Vertex = Vec4;
+    type Varyings = ();
+    const DISCARDS: bool = D;
+
+    fn vertex(&self, position: &Vec4) -> ClipVertex<()> {
+        ClipVertex { position: *position, varyings: () }
+    }
+
+    fn fragment(&self, _: &Fragment<()>) -> Option<Vec3> {
+        Some(Vec3::ONE)
+    }
+}
+
 /// Counts the samples shaded at every pixel, each run of the shader counting the samples in
 /// its coverage (the depth test must be off for this to count coverage). Fragments outside
 /// the image are counted separately: there must be none.
