@@ -7,7 +7,8 @@ Usage: bench/vs-llvmpipe.py [--rounds 5] [--frames 40] [--threads 2] [--native]
 Each round runs `zpipe render S --frames F --threads T --json` and then the shared llvmpipe
 reference (`../shared/reference/ref --scene S --frames F --threads T`) on every scene, so the
 two see the same machine load; the table gives the median over rounds of each run's median
-frame time. The machine is shared and noisy: read the ratio, not the absolute numbers.
+frame time, and the range of the rounds' own ratios (zpipe's run over llvmpipe's, back to
+back). The machine is shared and noisy: read the ratio, not the absolute numbers.
 
 `--native` also times zpipe built for this CPU (`RUSTFLAGS="-C target-cpu=native"`, into
 target/native), as llvmpipe compiles its shaders for the CPU it runs on; the default build
@@ -73,11 +74,15 @@ def main():
             times[s][-1].append(time_llvmpipe(s, a.frames, a.threads))
         print(f"round {r + 1}/{a.rounds} done", file=sys.stderr)
     columns = "".join(f" {label} ms | ratio |" for label in labels)
-    print(f"| scene | llvmpipe ms |{columns}  ({a.threads} threads, {a.frames} frames, median of {a.rounds} rounds)")
-    print("| --- | --- |" + " --- | --- |" * len(labels))
+    print(f"| scene | llvmpipe ms |{columns} zpipe ratio by round |"
+          f"  ({a.threads} threads, {a.frames} frames, median of {a.rounds} rounds)")
+    print("| --- | --- |" + " --- | --- |" * len(labels) + " --- |")
     for s in scenes:
         *z, l = (statistics.median(t) for t in times[s])
-        print(f"| {pathlib.Path(s).stem} | {l:.2f} |" + "".join(f" {t:.2f} | {t / l:.2f} |" for t in z))
+        # Each round's own ratio, its two runs back to back: how far the host moves it.
+        by_round = sorted(zt / lt for zt, lt in zip(times[s][0], times[s][-1]))
+        spread = f"{by_round[0]:.2f}–{by_round[-1]:.2f}"
+        print(f"| {pathlib.Path(s).stem} | {l:.2f} |" + "".join(f" {t:.2f} | {t / l:.2f} |" for t in z) + f" {spread} |")
 
 
 if __name__ == "__main__":
