@@ -165,8 +165,8 @@ impl<S: Shader> Pass<'_, S> {
     /// a pass that resolves visibility numbers its triangles), or an explicit order that
     /// names a triangle the draws do not have.
     pub(crate) fn validate(&self) -> Result<(), Error> {
-        let chunks = if self.shades_forward() { 0 } else { chunk_count(self) };
-        if chunks > MAX_CHUNKS {
+        let chunks = chunk_count(self);
+        if chunks > MAX_CHUNKS && !self.shades_forward() {
             let triangles = match self.order {
                 Order::Submission => self.draws.iter().map(Draw::triangle_count).sum(),
                 Order::Explicit(refs) => refs.len(),
