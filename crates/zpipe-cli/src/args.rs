@@ -119,6 +119,11 @@ pub struct RenderArgs {
     #[arg(short, long, default_value = "output.png")]
     pub output: PathBuf,
 
+    /// PNG compression: "fast", "balanced" or "high" (smaller files, slower to write; the
+    /// pixels are the same).
+    #[arg(long, default_value = "fast", value_parser = ["fast", "balanced", "high"])]
+    pub compression: String,
+
     /// Worker threads (default: all cores). The image does not depend on it.
     #[arg(long, value_parser = clap::value_parser!(u16).range(1..=1024))]
     pub threads: Option<u16>,

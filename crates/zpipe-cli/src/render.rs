@@ -4,6 +4,7 @@ use std::time::Instant;
 
 use zpipe::budget::Bytes;
 use zpipe::{MemoryEstimate, Rasterizer, SceneRenderer};
+use zpipe_io::image::Compression;
 
 use crate::args::RenderArgs;
 use crate::report::{FrameSample, Report};
@@ -40,7 +41,13 @@ pub fn run(args: &RenderArgs) -> Result<(), String> {
     let background = renderer.background_rgb8();
     let covered = rgb.chunks_exact(3).filter(|p| *p != background).count();
     let (width, height) = (scene.image.width, scene.image.height);
-    zpipe_io::image::write_png(&args.output, width, height, &rgb).map_err(|e| e.to_string())?;
+    let compression = match args.compression.as_str() {
+        "balanced" => Compression::Balanced,
+        "high" => Compression::High,
+        _ => zpipe_io::image::DEFAULT_COMPRESSION,
+    };
+    zpipe_io::image::write_png_compressed(&args.output, (width, height, &rgb), compression)
+        .map_err(|e| e.to_string())?;
 
     let report =
         Report { args, width, height, threads, triangles: renderer.triangle_count(), covered, frames, resolve };

@@ -68,6 +68,22 @@ fn no_arguments_renders_the_default_scene_to_output_png() {
     assert_eq!(covered, 60768, "the cow covers what it covers in llvmpipe");
 }
 
+#[test]
+fn every_png_compression_writes_the_same_pixels_and_harder_ones_smaller_files() {
+    let sandbox = Sandbox::new();
+    let written = ["fast", "balanced", "high"].map(|level| {
+        let output = format!("{level}.png");
+        let out = sandbox.run(&["render", "--width", "200", "--height", "200", "--compression", level, "-o", &output]);
+        assert!(out.status.success(), "{level}: {}", String::from_utf8_lossy(&out.stderr));
+        let path = sandbox.path(&output);
+        let size = std::fs::metadata(&path).expect("the PNG was written").len();
+        (zpipe_io::image::read_png(&path).unwrap(), size)
+    });
+    let [(fast, fast_size), (balanced, balanced_size), (high, high_size)] = written;
+    assert!(fast == balanced && balanced == high, "the same pixels at every level");
+    assert!(balanced_size < fast_size && high_size <= balanced_size, "{fast_size} {balanced_size} {high_size}");
+}
+
 /// GAMES101's `./Rasterizer output.png texture` (or `bump`, `displacement`) is
 /// `zpipe render --shader texture`: the default scene brings the cow's textures, and the image
 /// is the A3 example's.
@@ -259,6 +275,7 @@ fn usage_errors_exit_with_2() {
         &["--threads", "0"],
         &["--bogus"],
         &["--memory-limit", "4XB"],
+        &["--compression", "9"],
     ] {
         let (code, stderr) = sandbox.fail(args);
         assert_eq!(code, 2, "{args:?}: {stderr}");

@@ -30,7 +30,7 @@ pub const MAX_GIF_FPS: u32 = 50;
 const MAX_GIF_SIZE: u32 = u16::MAX as u32;
 /// PNG compression of animations: `Fast` (fdeflate) writes 700 × 700 frames four times as
 /// fast as `Balanced`, the rate-limiting step before, for files about a quarter larger.
-const COMPRESSION: png::Compression = png::Compression::Fast;
+const COMPRESSION: png::Compression = crate::image::DEFAULT_COMPRESSION;
 /// Digits of the frame numbers in sequence file names, at least.
 const SEQUENCE_DIGITS: usize = 4;
 

@@ -7,7 +7,29 @@ use std::path::Path;
 
 use crate::Error;
 
-/// Writes `rgb` (row-major RGB8, row 0 at the top) as an 8-bit PNG at `path`.
+/// PNG compression levels, as the `png` crate names them.
+pub use png::Compression;
+
+/// How PNG output is compressed unless asked otherwise: `Fast` (fdeflate) encodes the
+/// default scene's 700 × 700 image in about a tenth of the time of `Balanced` (zlib's
+/// default level), which took ten times as long as rendering it, for a file about a quarter
+/// larger.
+pub const DEFAULT_COMPRESSION: png::Compression = png::Compression::Fast;
+
+/// Writes `rgb` (row-major RGB8, row 0 at the top) as an 8-bit PNG at `path`, compressed
+/// with [`DEFAULT_COMPRESSION`].
+///
+/// # Errors
+/// As [`write_png_compressed`].
+///
+/// # Panics
+/// If `rgb` does not hold `width · height · 3` bytes.
+pub fn write_png(path: &Path, width: u32, height: u32, rgb: &[u8]) -> Result<(), Error> {
+    write_png_compressed(path, (width, height, rgb), DEFAULT_COMPRESSION)
+}
+
+/// Writes the `width × height` image `rgb` (row-major RGB8, row 0 at the top) as an 8-bit
+/// PNG at `path`, compressed with `compression` (the pixels are the same at every level).
 ///
 /// # Errors
 /// [`Error::Io`] if the folder cannot be written or the rename fails, [`Error::Png`] if
@@ -15,13 +37,17 @@ use crate::Error;
 ///
 /// # Panics
 /// If `rgb` does not hold `width · height · 3` bytes.
-pub fn write_png(path: &Path, width: u32, height: u32, rgb: &[u8]) -> Result<(), Error> {
+pub fn write_png_compressed(
+    path: &Path,
+    (width, height, rgb): (u32, u32, &[u8]),
+    compression: png::Compression,
+) -> Result<(), Error> {
     assert_eq!(rgb.len(), width as usize * height as usize * 3, "RGB8 buffer size");
     let io = |e| Error::io(path, e);
     if std::fs::metadata(path).is_ok_and(|m| !m.is_file() && !m.is_dir()) {
         // A device or pipe (`-o /dev/null`): renaming over it would replace it with a file.
         let file = std::fs::OpenOptions::new().write(true).open(path).map_err(io)?;
-        return encode(path, std::io::BufWriter::new(file), width, height, rgb, png::Compression::Balanced);
+        return encode(path, std::io::BufWriter::new(file), width, height, rgb, compression);
     }
     let dir = match path.parent() {
         Some(p) if !p.as_os_str().is_empty() => p,
@@ -29,7 +55,7 @@ pub fn write_png(path: &Path, width: u32, height: u32, rgb: &[u8]) -> Result<(),
     };
     // tempfile's error names its random temporary file; the user wants the folder's reason.
     let mut tmp = temp_builder(".png.tmp", FILE_MODE).tempfile_in(dir).map_err(|e| io(cannot_create(&e)))?;
-    encode(path, std::io::BufWriter::new(tmp.as_file_mut()), width, height, rgb, png::Compression::Balanced)?;
+    encode(path, std::io::BufWriter::new(tmp.as_file_mut()), width, height, rgb, compression)?;
     tmp.as_file_mut().flush().map_err(io)?;
     tmp.as_file().sync_all().map_err(io)?;
     tmp.persist(path).map_err(|e| io(e.error))?;
