@@ -2,6 +2,7 @@
 //! [`MAX_LINE_BYTES`] long, split into words as `tobj` splits them, and the reader handed to
 //! `tobj` that counts its lines so that its errors can say where.
 
+use std::borrow::Cow;
 use std::io::{BufRead, Read};
 use std::path::Path;
 
@@ -51,18 +52,62 @@ pub(crate) fn for_each_line_of(
     path: &Path,
     mut f: impl FnMut(&[&str]) -> Result<(), String>,
 ) -> Result<(), Error> {
-    for_each_line(reader, |_, line| f(&statement_words(&String::from_utf8_lossy(line)).collect::<Vec<_>>())).map_err(
-        |failure| match failure {
+    for_each_line(reader, |_, line| f(&statement_words(&text(line)).collect::<Vec<_>>())).map_err(|failure| {
+        match failure {
             Failure::Io(e) => Error::io(path, e),
             Failure::Syntax(line, message) => Error::Syntax { file: path.into(), line, message },
-        },
-    )
+        }
+    })
+}
+
+/// A line as text: borrowed when it is valid UTF-8 (checked by `from_utf8`, several times as
+/// fast as `from_utf8_lossy`'s scan of a valid line), else with the bad bytes replaced.
+pub(super) fn text(line: &[u8]) -> Cow<'_, str> {
+    std::str::from_utf8(line).map_or_else(|_| String::from_utf8_lossy(line), Cow::Borrowed)
 }
 
 /// The words of a statement, split as `tobj` splits them (at any Unicode whitespace, which
 /// includes vertical tabs and no-break spaces), so that the passes see the statements it sees.
-pub(super) fn statement_words(line: &str) -> std::str::SplitWhitespace<'_> {
-    line.split_whitespace()
+pub(super) fn statement_words(line: &str) -> Words<'_> {
+    if line.is_ascii() { Words::Ascii(line) } else { Words::Unicode(line.split_whitespace()) }
+}
+
+/// The words of a line: an ASCII line split byte by byte (decoding it into `char`s for
+/// `split_whitespace` was the largest cost of loading a mesh: Igea's 270 k faces went through
+/// it three times), any other with `split_whitespace`. The same words either way.
+#[derive(Clone)]
+pub(super) enum Words<'a> {
+    /// What is left of an ASCII line.
+    Ascii(&'a str),
+    /// The words of any other line.
+    Unicode(std::str::SplitWhitespace<'a>),
+}
+
+impl<'a> Iterator for Words<'a> {
+    type Item = &'a str;
+
+    fn next(&mut self) -> Option<&'a str> {
+        let rest = match self {
+            Self::Unicode(words) => return words.next(),
+            Self::Ascii(rest) => rest,
+        };
+        let bytes = rest.as_bytes();
+        let Some(start) = bytes.iter().position(|&b| !is_unicode_space(b)) else {
+            *rest = "";
+            return None;
+        };
+        let end = bytes[start..].iter().position(|&b| is_unicode_space(b)).map_or(bytes.len(), |n| start + n);
+        // Byte offsets of ASCII bytes are character boundaries.
+        let word = &rest[start..end];
+        *rest = &rest[end..];
+        Some(word)
+    }
+}
+
+/// Whether an ASCII byte is Unicode whitespace (`char::is_whitespace`): tab, line feed,
+/// vertical tab, form feed, carriage return and space.
+fn is_unicode_space(b: u8) -> bool {
+    matches!(b, b'\t' | b'\n' | b'\x0B' | b'\x0C' | b'\r' | b' ')
 }
 
 /// What `tobj` reads: the file a line at a time, the lines counted, to say where `tobj`
@@ -113,7 +158,7 @@ impl<R: BufRead> BufRead for LineCounter<R> {
             if self.inner.read_until(b'\n', &mut self.line)? > 0 {
                 self.lines += 1;
             }
-            let polyline = || statement_words(&String::from_utf8_lossy(&self.line)).next() == Some("l");
+            let polyline = || statement_words(&text(&self.line)).next() == Some("l");
             if self.polylines_as_comments && polyline() {
                 let start = self.line.iter().position(|&b| b == b'l').unwrap_or(0);
                 self.line[start] = b'#';
@@ -124,5 +169,33 @@ impl<R: BufRead> BufRead for LineCounter<R> {
 
     fn consume(&mut self, amount: usize) {
         self.at = (self.at + amount).min(self.line.len());
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn words_split_as_split_whitespace_does() {
+        // Every ASCII character that is Unicode whitespace, and some that are not, in every
+        // position; and lines with non-ASCII whitespace, which take the other path.
+        let pieces = ["v", "1.5", "f", "1/2/3", " ", "\t", "\u{b}", "\u{c}", "\r", "\n", "\u{1c}", "\u{a0}", "é", ""];
+        for a in pieces {
+            for b in pieces {
+                for c in pieces {
+                    let line = format!("{a}{b}x{c}{a}");
+                    let ours: Vec<&str> = statement_words(&line).collect();
+                    assert_eq!(ours, line.split_whitespace().collect::<Vec<_>>(), "{line:?}");
+                    assert_eq!(statement_words(&line).clone().count(), ours.len());
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn invalid_utf8_is_replaced_and_valid_text_borrowed() {
+        assert!(matches!(text(b"v 1 2 3"), Cow::Borrowed("v 1 2 3")));
+        assert_eq!(text(b"v \xff 1"), "v \u{fffd} 1");
     }
 }

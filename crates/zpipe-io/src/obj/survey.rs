@@ -7,7 +7,7 @@ use std::io::BufRead;
 
 use zpipe::budget::MAX_BYTES_PER_TRIANGLE;
 
-use super::lines::{Failure, for_each_line, statement_words};
+use super::lines::{Failure, for_each_line, statement_words, text};
 
 /// What the first pass counts.
 pub(super) struct Counts {
@@ -21,7 +21,7 @@ pub(super) struct Counts {
 pub(super) fn count_elements(reader: impl BufRead) -> Result<Counts, Failure> {
     let mut counts = Counts { elements: [0; 3], triangles: 0 };
     for_each_line(reader, |_, line| {
-        let line = String::from_utf8_lossy(line);
+        let line = text(line);
         let mut words = statement_words(&line);
         match words.next() {
             Some("v") => counts.elements[0] += 1,
@@ -63,7 +63,7 @@ pub(super) fn survey_faces(reader: impl BufRead, total: [usize; 3]) -> Result<Su
     let (mut every_face_has_normals, mut every_face_has_tex_coords) = (true, true);
     let (mut library_lines, mut material_uses) = (Vec::new(), Vec::new());
     for_each_line(reader, |number, line| {
-        let line = String::from_utf8_lossy(line);
+        let line = text(line);
         let mut words = statement_words(&line);
         match words.next() {
             Some("mtllib") => library_lines.push(number),
@@ -87,11 +87,15 @@ pub(super) fn survey_faces(reader: impl BufRead, total: [usize; 3]) -> Result<Su
                     return Err(format!("a {what} with {corners} vertices; at most {MAX_FACE_VERTICES} are supported"));
                 }
                 for corner in words {
-                    let parts: Vec<&str> = corner.split('/').collect();
-                    every_face_has_tex_coords &= parts.get(1).is_some_and(|p| !p.is_empty());
-                    every_face_has_normals &= parts.get(2).is_some_and(|p| !p.is_empty());
-                    for (kind, part) in parts.iter().enumerate().take(3).filter(|(_, p)| !p.is_empty()) {
-                        check_index(part.as_bytes(), kind, seen[kind], total[kind])?;
+                    // `v`, `v/vt`, `v//vn` or `v/vt/vn` (anything after a third `/` is ignored).
+                    let mut split = corner.split('/');
+                    let parts = [split.next(), split.next(), split.next()];
+                    every_face_has_tex_coords &= parts[1].is_some_and(|p| !p.is_empty());
+                    every_face_has_normals &= parts[2].is_some_and(|p| !p.is_empty());
+                    for (kind, part) in parts.into_iter().enumerate() {
+                        if let Some(part) = part.filter(|p| !p.is_empty()) {
+                            check_index(part, kind, seen[kind], total[kind])?;
+                        }
                     }
                 }
             }
@@ -111,9 +115,8 @@ const ELEMENT_NAMES: [&str; 3] = ["vertex", "texture coordinate", "normal"];
 
 /// Checks one index of kind `kind` (0: v, 1: vt, 2: vn) against the elements defined so far
 /// (`seen`) and in the whole file (`total`).
-fn check_index(text: &[u8], kind: usize, seen: usize, total: usize) -> Result<(), String> {
+fn check_index(shown: &str, kind: usize, seen: usize, total: usize) -> Result<(), String> {
     let name = ELEMENT_NAMES[kind];
-    let shown = String::from_utf8_lossy(text);
     let index: i64 = shown.parse().map_err(|_| format!("bad {name} index {shown:?} in a face"))?;
     let valid = match index {
         0 => false,
