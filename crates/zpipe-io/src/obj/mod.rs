@@ -23,7 +23,7 @@ use zpipe::{Mesh, MeshError};
 
 use self::convert::{Libraries, Merged, describe, warn_unknown_materials};
 use self::lines::{Failure, READ_BUFFER_BYTES};
-use self::survey::{Counts, count_elements, first_non_finite_vertex_line, memory_needed, survey_faces};
+use self::survey::{Counts, first_non_finite_vertex_line, memory_needed, survey_faces};
 use crate::Error;
 use crate::meshes::{MeshPart, submesh};
 use crate::mtl::MaterialSource;
@@ -121,7 +121,8 @@ fn parse_from<R: BufRead>(
         Failure::Syntax(line, message) => Error::Syntax { file: file.into(), line, message },
     };
     let reader = || open().map_err(Failure::Io).map_err(fail);
-    let Counts { elements: total, triangles } = count_elements(reader()?).map_err(fail)?;
+    let first = survey_faces(reader()?, None).map_err(fail)?;
+    let Counts { elements: total, triangles } = first.counts;
     let needed = memory_needed(total, triangles);
     if needed > memory_limit {
         let message = format!(
@@ -131,7 +132,12 @@ fn parse_from<R: BufRead>(
         );
         return Err(Error::Mesh { file: file.into(), message });
     }
-    let survey = survey_faces(reader()?, total).map_err(fail)?;
+    // A face naming an element defined only further on is checked with the file's totals,
+    // in a second survey (most files never do it).
+    let survey = if first.forward_refs { survey_faces(reader()?, Some(total)).map_err(fail)? } else { first };
+    if let Some((line, message)) = &survey.error {
+        return Err(fail(Failure::Syntax(*line, message.clone())));
+    }
     let options =
         tobj::LoadOptions { triangulate: true, ignore_points: true, ignore_lines: true, ..Default::default() };
     let mut input = LineCounter::obj(reader()?);
@@ -267,6 +273,27 @@ mod tests {
         );
         assert_eq!(error_of("# nothing\nv 0 0 0\n"), "m.obj: no triangles (no face has 3 or more vertices)");
         assert_eq!(error_of("v 0 0 0\nf 1/x 1 1\n"), "m.obj:2: bad texture coordinate index \"x\" in a face");
+    }
+
+    /// A face may name vertices defined further on (the survey then checks it against the
+    /// file's totals, in a second pass), and the first wrong face is the one reported,
+    /// whichever pass could decide it.
+    #[test]
+    fn forward_references_are_checked_against_the_whole_file() {
+        assert_eq!(parse_str("f 1 2 3\nv 0 0 0\nv 1 0 0\nv 0 1 0\n").unwrap().triangles().len(), 1);
+        let vertices = "v 0 0 0\nv 1 0 0\nv 0 1 0\n";
+        assert_eq!(
+            error_of(&format!("{vertices}f 1 2 9\nf 1 2\n")),
+            "m.obj:4: vertex index 9 is out of range (3 in the file; OBJ indices start at 1)"
+        );
+        assert_eq!(
+            error_of(&format!("{vertices}f 1 2\nf 1 2 9\n")),
+            "m.obj:4: a face needs at least 3 vertices, this one has 2"
+        );
+        assert_eq!(
+            error_of(&format!("{vertices}f 1 2 0\nf -9 1 2\n")),
+            "m.obj:4: vertex index 0 is out of range (3 in the file; OBJ indices start at 1)"
+        );
     }
 
     #[test]

@@ -1,7 +1,7 @@
-//! The passes over an OBJ file that `tobj` does not make: the element count that the memory
-//! limit is checked against, the face survey that checks every face before `tobj` reads it
-//! (and finds the `mtllib` and `usemtl` lines), and the search for the line of a vertex that
-//! is not finite.
+//! The passes over an OBJ file that `tobj` does not make: the survey, which counts the
+//! elements that the memory limit is checked against and checks every face before `tobj`
+//! reads it (and finds the `mtllib` and `usemtl` lines), and the search for the line of a
+//! vertex that is not finite.
 
 use std::io::BufRead;
 
@@ -9,30 +9,13 @@ use zpipe::budget::MAX_BYTES_PER_TRIANGLE;
 
 use super::lines::{Failure, for_each_line, statement_words, text};
 
-/// What the first pass counts.
+/// What the survey counts.
+#[derive(Clone, Copy)]
 pub(super) struct Counts {
     /// `v`, `vt` and `vn` statements.
     pub(super) elements: [usize; 3],
     /// Triangles the faces fan into.
     pub(super) triangles: usize,
-}
-
-/// Counts the `v`, `vt` and `vn` statements and the triangles of the faces.
-pub(super) fn count_elements(reader: impl BufRead) -> Result<Counts, Failure> {
-    let mut counts = Counts { elements: [0; 3], triangles: 0 };
-    for_each_line(reader, |_, line| {
-        let line = text(line);
-        let mut words = statement_words(&line);
-        match words.next() {
-            Some("v") => counts.elements[0] += 1,
-            Some("vt") => counts.elements[1] += 1,
-            Some("vn") => counts.elements[2] += 1,
-            Some("f") => counts.triangles += words.count().saturating_sub(2),
-            _ => {}
-        }
-        Ok(())
-    })?;
-    Ok(counts)
 }
 
 /// Bytes a mesh of these elements and triangles takes, loaded (`tobj`'s arrays, then the
@@ -46,36 +29,69 @@ pub(super) fn memory_needed([positions, tex_coords, normals]: [usize; 3], triang
 
 /// What the face survey learned.
 pub(super) struct Survey {
+    /// The elements and triangles.
+    pub(super) counts: Counts,
     pub(super) every_face_has_normals: bool,
     pub(super) every_face_has_tex_coords: bool,
     /// The line of each `mtllib`.
     pub(super) library_lines: Vec<usize>,
     /// The line and material name of each `usemtl`.
     pub(super) material_uses: Vec<(usize, String)>,
+    /// The first wrong face: its line, and what is wrong.
+    pub(super) error: Option<(usize, String)>,
+    /// Whether a face names an element defined only further on, which a survey without the
+    /// file's totals leaves unchecked.
+    pub(super) forward_refs: bool,
 }
 
-/// Checks every `f` statement: at least three vertices, and every index in range (OBJ
-/// indices start at 1; negative ones count back from the last element defined so far) of
-/// the `total` elements of each kind. `tobj` reads an `l` statement exactly as an `f`, and
-/// keeps one of three or more points as a polygon, so those are checked the same way.
-pub(super) fn survey_faces(reader: impl BufRead, total: [usize; 3]) -> Result<Survey, Failure> {
-    let mut seen = [0usize; 3];
-    let (mut every_face_has_normals, mut every_face_has_tex_coords) = (true, true);
-    let (mut library_lines, mut material_uses) = (Vec::new(), Vec::new());
+/// Counts the `v`, `vt` and `vn` statements and the triangles of the faces, and checks every
+/// `f` statement: at least three vertices, and every index in range (OBJ indices start at 1;
+/// negative ones count back from the last element defined so far) — of the `total` elements
+/// of each kind in the file if they are known, else of those defined so far, an index beyond
+/// them setting `forward_refs` (then a second survey with the totals decides). `tobj` reads an
+/// `l` statement exactly as an `f`, and keeps one of three or more points as a polygon, so
+/// those are checked the same way. The survey reads to the end, keeping the first error.
+pub(super) fn survey_faces(reader: impl BufRead, total: Option<[usize; 3]>) -> Result<Survey, Failure> {
+    let mut survey = Survey {
+        counts: Counts { elements: [0; 3], triangles: 0 },
+        every_face_has_normals: true,
+        every_face_has_tex_coords: true,
+        library_lines: Vec::new(),
+        material_uses: Vec::new(),
+        error: None,
+        forward_refs: false,
+    };
     for_each_line(reader, |number, line| {
         let line = text(line);
-        let mut words = statement_words(&line);
+        if let Err(message) = survey.statement(number, &line, total)
+            && survey.error.is_none()
+        {
+            survey.error = Some((number, message));
+        }
+        Ok(())
+    })?;
+    Ok(survey)
+}
+
+impl Survey {
+    /// Surveys the statement on line `number`.
+    fn statement(&mut self, number: usize, line: &str, total: Option<[usize; 3]>) -> Result<(), String> {
+        let mut words = statement_words(line);
+        let seen = &mut self.counts.elements;
         match words.next() {
-            Some("mtllib") => library_lines.push(number),
+            Some("mtllib") => self.library_lines.push(number),
             // The name as `tobj` reads it: the rest of the line.
             Some("usemtl") => {
-                material_uses.push((number, line.trim().split_once(' ').unwrap_or_default().1.trim().to_owned()))
+                self.material_uses.push((number, line.trim().split_once(' ').unwrap_or_default().1.trim().to_owned()));
             }
             Some("v") => seen[0] += 1,
             Some("vt") => seen[1] += 1,
             Some("vn") => seen[2] += 1,
             Some(keyword @ ("f" | "l")) => {
                 let corners = words.clone().count();
+                if keyword == "f" {
+                    self.counts.triangles += corners.saturating_sub(2);
+                }
                 if corners < 3 {
                     if keyword == "l" {
                         return Ok(()); // a point or a line: tobj ignores it
@@ -90,11 +106,12 @@ pub(super) fn survey_faces(reader: impl BufRead, total: [usize; 3]) -> Result<Su
                     // `v`, `v/vt`, `v//vn` or `v/vt/vn` (anything after a third `/` is ignored).
                     let mut split = corner.split('/');
                     let parts = [split.next(), split.next(), split.next()];
-                    every_face_has_tex_coords &= parts[1].is_some_and(|p| !p.is_empty());
-                    every_face_has_normals &= parts[2].is_some_and(|p| !p.is_empty());
+                    self.every_face_has_tex_coords &= parts[1].is_some_and(|p| !p.is_empty());
+                    self.every_face_has_normals &= parts[2].is_some_and(|p| !p.is_empty());
                     for (kind, part) in parts.into_iter().enumerate() {
                         if let Some(part) = part.filter(|p| !p.is_empty()) {
-                            check_index(part, kind, seen[kind], total[kind])?;
+                            let checked = check_index(part, kind, seen[kind], total.map(|t| t[kind]))?;
+                            self.forward_refs |= !checked;
                         }
                     }
                 }
@@ -102,8 +119,7 @@ pub(super) fn survey_faces(reader: impl BufRead, total: [usize; 3]) -> Result<Su
             _ => {}
         }
         Ok(())
-    })?;
-    Ok(Survey { every_face_has_normals, every_face_has_tex_coords, library_lines, material_uses })
+    }
 }
 
 /// The most vertices a face may have. Meshes are made of triangles and quads; a polygon
@@ -114,19 +130,24 @@ const MAX_FACE_VERTICES: usize = 1 << 16;
 const ELEMENT_NAMES: [&str; 3] = ["vertex", "texture coordinate", "normal"];
 
 /// Checks one index of kind `kind` (0: v, 1: vt, 2: vn) against the elements defined so far
-/// (`seen`) and in the whole file (`total`).
-fn check_index(shown: &str, kind: usize, seen: usize, total: usize) -> Result<(), String> {
+/// (`seen`) and in the whole file (`total`); `Ok(false)` when it names an element beyond
+/// `seen` (or is 0) and `total` is not known: the error would name the total.
+fn check_index(shown: &str, kind: usize, seen: usize, total: Option<usize>) -> Result<bool, String> {
     let name = ELEMENT_NAMES[kind];
     let index: i64 = shown.parse().map_err(|_| format!("bad {name} index {shown:?} in a face"))?;
-    let valid = match index {
-        0 => false,
-        i if i > 0 => i as u64 <= total as u64,
-        i => i.unsigned_abs() <= seen as u64,
+    let valid = match (index, total) {
+        (i, _) if i < 0 => i.unsigned_abs() <= seen as u64,
+        (i, _) if i > 0 && i as u64 <= seen as u64 => true,
+        (_, None) => return Ok(false),
+        (i, Some(total)) => i > 0 && i as u64 <= total as u64,
     };
     if valid {
-        return Ok(());
+        return Ok(true);
     }
-    let range = if index < 0 { format!("{seen} defined so far") } else { format!("{total} in the file") };
+    let range = match total {
+        Some(total) if index >= 0 => format!("{total} in the file"),
+        _ => format!("{seen} defined so far"),
+    };
     Err(format!("{name} index {index} is out of range ({range}; OBJ indices start at 1)"))
 }
 
