@@ -276,7 +276,8 @@ impl<V: Varyings> Pipeline<V> {
                             if let Some(&ahead) = bin.get(k + PREFETCH_AHEAD) {
                                 prefetch_index(&chunk.set_up.triangles, ahead as usize);
                             }
-                            let (t, tri) = (t as usize, &chunk.set_up.triangles[t as usize]);
+                            let t = t as usize;
+                            let tri = &chunk.set_up.triangles[t];
                             let Some(attrs) = forward(&chunk.set_up, t) else {
                                 raster::resolve_sample_visibility(tri, triangle_id(c, t), depth, pattern, &mut tile);
                                 continue;
