@@ -143,16 +143,30 @@ type LaneArgs<'a> = (&'a TriangleSetup, PixelRect, u32, DepthMode);
 #[inline(always)]
 fn resolve_lanes_for<const Z_BUFFER: bool>(args: LaneArgs<'_>, width: u32, tile: &mut Tile<'_>) -> bool {
     match tile.samples {
-        1 if width.is_multiple_of(4) => resolve_lanes::<1, false, Z_BUFFER>(args, tile),
-        1 => resolve_lanes::<1, true, Z_BUFFER>(args, tile),
-        2 if width.is_multiple_of(2) => resolve_lanes::<2, false, Z_BUFFER>(args, tile),
-        2 => resolve_lanes::<2, true, Z_BUFFER>(args, tile),
-        4 => resolve_lanes::<4, false, Z_BUFFER>(args, tile),
-        8 => resolve_lanes::<8, false, Z_BUFFER>(args, tile),
-        16 => resolve_lanes::<16, false, Z_BUFFER>(args, tile),
+        1 if width.is_multiple_of(4) => resolve_lanes::<1, false, Z_BUFFER, true>(args, tile),
+        1 => resolve_lanes::<1, true, Z_BUFFER, true>(args, tile),
+        2 if width.is_multiple_of(2) => resolve_lanes::<2, false, Z_BUFFER, true>(args, tile),
+        2 => resolve_lanes::<2, true, Z_BUFFER, true>(args, tile),
+        4 => resolve_multisampled::<4, Z_BUFFER>(args, tile),
+        8 => resolve_multisampled::<8, Z_BUFFER>(args, tile),
+        16 => resolve_multisampled::<16, Z_BUFFER>(args, tile),
         _ => return false,
     }
     true
+}
+
+/// [`resolve_lanes`] with `N ≥ 4` samples, a lane group or more per pixel, and without the
+/// depth clamp in a z-buffer pass when the plane stays in [0, 1]
+/// ([`TriangleSetup::depth_may_leave_range`]): two of a group's 27 instructions, and the end
+/// of its longest chain (4× MSAA frames −3.5 %, one thread). With fewer samples a box has
+/// too few groups to pay for the test (one sample, bunny 1080p: +1 M instructions a frame).
+#[inline(always)]
+fn resolve_multisampled<const N: usize, const Z_BUFFER: bool>(args: LaneArgs<'_>, tile: &mut Tile<'_>) {
+    if Z_BUFFER && !args.0.depth_may_leave_range() {
+        resolve_lanes::<N, false, true, false>(args, tile);
+    } else {
+        resolve_lanes::<N, false, Z_BUFFER, true>(args, tile);
+    }
 }
 
 /// [`resolve_sample_visibility`] over `rect` in `i32x4` lane groups, for a triangle small
@@ -169,7 +183,7 @@ fn resolve_lanes_for<const Z_BUFFER: bool>(args: LaneArgs<'_>, width: u32, tile:
 /// pixels, which a group reaches in a border tile whose width is not a multiple of a group:
 /// there the triangle may go on beyond the image, and the padding must stay untouched.
 #[inline(never)]
-fn resolve_lanes<const N: usize, const PAST_TILE: bool, const Z_BUFFER: bool>(
+fn resolve_lanes<const N: usize, const PAST_TILE: bool, const Z_BUFFER: bool, const CLAMP: bool>(
     (tri, rect, id, depth_mode): LaneArgs<'_>,
     tile: &mut Tile<'_>,
 ) {
@@ -219,7 +233,8 @@ fn resolve_lanes<const N: usize, const PAST_TILE: bool, const Z_BUFFER: bool>(
             // which would hold one more register through the loop.
             let outside = cast::<i32x4, f32x4>(outside >> SIGN_SHIFT);
             let [e0, e1] = [0, 1].map(|i| e[i].round_float());
-            let z = clamp_depth(depth.0 + depth.1[0] * e0 + depth.1[1] * e1);
+            let z = depth.0 + depth.1[0] * e0 + depth.1[1] * e1;
+            let z = if CLAMP { clamp_depth(z) } else { z };
             write_visible(group, outside, z, id, depth_mode);
             *e = [0, 1, 2].map(|i| e[i] + group_step[i]);
         }

@@ -130,6 +130,15 @@ impl DepthPlane {
     }
 }
 
+/// How far inside [0, 1] a triangle's depth plane must be at its vertices for the clamp to
+/// change nothing inside it ([`TriangleSetup::depth_may_leave_range`]). Inside the triangle
+/// the plane's exact values lie between its values at the vertices (the edge values are in
+/// [0, 2A] and sum to it), and `f32` rounding moves a computed depth, or a vertex's value, by
+/// a few units in the last place of terms of size at most about 2 (each slope times its edge
+/// value is a vertex depth difference times a barycentric): a few 10⁻⁷, 15 times less than
+/// the margin.
+pub const CLAMP_FREE_MARGIN: f32 = 1.0 / 65536.0;
+
 /// `z` clamped to [0, 1] by two tests, the way SSE's `maxps` and `minps` with `z` first
 /// do it (so the lane rasterizer gives the same bits): 0 for NaN and for −0.
 #[inline]
@@ -254,6 +263,20 @@ impl TriangleSetup {
     #[must_use]
     pub fn depth_at(&self, e: [i64; 3]) -> f32 {
         self.edge_depth().at(e)
+    }
+
+    /// Whether the depth plane may leave [0, 1] inside the triangle, where the clamp then
+    /// matters; false when its values at the vertices are all at least [`CLAMP_FREE_MARGIN`]
+    /// inside the range. Vertex 2 is where `E₀′ = −m₀` and `E₁′ = −m₁`, the others one
+    /// edge's `2A` further; the minimums `mᵢ` (0 or 1) add at most the slopes' sizes.
+    #[inline]
+    #[must_use]
+    pub fn depth_may_leave_range(&self) -> bool {
+        let DepthPlane { base, slopes: [s0, s1] } = self.depth;
+        let (two_area, slack) = (1.0 / self.inv_area, s0.abs() + s1.abs());
+        // `&`, not `&&`: no jump per vertex. Each test is false for NaN.
+        let inside = |z: f32| (z - 0.5).abs() <= 0.5 - CLAMP_FREE_MARGIN - slack;
+        !(inside(base) & inside(base + s0 * two_area) & inside(base + s1 * two_area))
     }
 
     /// [`TriangleSetup::depth_at`] for many samples: the edges' minimums worked out once.

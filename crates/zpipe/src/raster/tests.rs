@@ -15,15 +15,20 @@ fn beyond_the_right_edge(target: &Framebuffer) -> TriangleSetup {
 
 /// The triangle of window corners `corners` at NDC depth `z`.
 fn window_triangle(target: &Framebuffer, corners: [(f32, f32); 3], z: f32) -> TriangleSetup {
+    window_triangle_at(target, corners, [z; 3]).expect("a triangle that covers a pixel")
+}
+
+/// The triangle of window corners `corners` at NDC depths `z`, if it covers a sample.
+fn window_triangle_at(target: &Framebuffer, corners: [(f32, f32); 3], z: [f32; 3]) -> Option<TriangleSetup> {
     let (w, h) = (target.width() as f32, target.height() as f32);
-    let clip = |(x, y): (f32, f32)| ClipVertex {
+    let clip = |((x, y), z): ((f32, f32), f32)| ClipVertex {
         position: Vec4::new(2.0 * x / w - 1.0, 2.0 * y / h - 1.0, z, 1.0),
         varyings: (),
     };
     let mut set_up = SetUp::default();
     let viewport = Viewport::new(target.rect(), target.sample_pattern());
-    setup_polygon(&corners.map(clip), viewport, CullMode::None, 0, &mut set_up);
-    set_up.triangles[0]
+    setup_polygon(&[0, 1, 2].map(|i| clip((corners[i], z[i]))), viewport, CullMode::None, 0, &mut set_up);
+    set_up.triangles.first().copied()
 }
 
 /// The lanes keep a sample's newest triangle as the largest id (`maxps` on the ids' bits):
@@ -87,5 +92,80 @@ fn lane_groups_past_a_border_tile_leave_its_padding_alone() {
                 }
             }
         }
+    }
+}
+
+/// How [`z_buffer`] draws a triangle.
+#[derive(Clone, Copy, PartialEq)]
+enum Path {
+    /// As the z-buffer pass does: lanes, clamped or not as the plane asks.
+    Lanes,
+    /// Lanes without the clamp, whatever the plane.
+    Unclamped,
+    /// Sample by sample, always clamped.
+    Scalar,
+}
+
+/// The depths and ids `tri` leaves in the one tile of `target` over a depth clear of 2 (so
+/// that a depth above 1 would show), drawn along `path`.
+fn z_buffer(target: &mut Framebuffer, tri: &TriangleSetup, path: Path) -> Vec<(u32, u32)> {
+    let (pattern, id, mode) = (target.sample_pattern(), MIN_TRIANGLE_ID, DepthMode::LESS_WRITE);
+    let mut tiles: Vec<_> = rayon::iter::ParallelIterator::collect(target.tiles_mut());
+    let tile = &mut tiles[0];
+    tile.clear_visibility(Some(2.0));
+    if path == Path::Lanes {
+        resolve_sample_visibility(tri, id, mode, pattern, tile);
+    } else if path == Path::Unclamped {
+        let args = (tri, tri.bbox.intersect(tile.rect).expect("a triangle in the tile"), id, mode);
+        match tile.samples {
+            1 => resolve_lanes::<1, false, true, false>(args, tile),
+            4 => resolve_lanes::<4, false, true, false>(args, tile),
+            _ => resolve_lanes::<16, false, true, false>(args, tile),
+        }
+    } else {
+        let depth = tri.edge_depth();
+        rasterize_samples(tri, pattern, tile, |_, e, _, sample| {
+            fragment::resolve_visibility(depth.at(e), id, mode, sample);
+        });
+    }
+    tile.depth.iter().map(|d| d.to_bits()).zip(tile.visibility.iter().copied()).collect()
+}
+
+/// With four samples or more the lanes skip the depth clamp for a plane whose values at the
+/// vertices are all at least `CLAMP_FREE_MARGIN` inside [0, 1] (with one sample they always
+/// clamp), and either way give the scalar path's bits; the loop without the clamp gives them
+/// too wherever the plane stays inside, at any sample count. Slivers and steep triangles
+/// with vertex depths at the ends of the range, at the margin and one unit in the last place
+/// beyond it, and (as a vertex that clipping's rounding leaves just outside, or an unclipped
+/// one) further out, where skipping the clamp must show.
+#[test]
+fn depths_at_the_ends_of_the_range_match_the_scalar_path_clamped_or_not() {
+    let m = crate::setup::CLAMP_FREE_MARGIN;
+    let ulp = |z: f32, k: i32| f32::from_bits(z.to_bits().wrapping_add_signed(k));
+    // The first five are well inside the range; a third of the triangles take only those.
+    let window =
+        [2.0 * m, 1.0 - 2.0 * m, 0.25, 0.5, 0.75, 0.0, 1.0, m, 1.0 - m, ulp(m, -1), ulp(1.0 - m, 1), -0.25, 1.25];
+    for samples in [1, 4, 16] {
+        let mut target = Framebuffer::multisampled(24, 24, 32, samples).expect("a small framebuffer");
+        let (mut seed, mut counts) = (12345u32, [0; 3]);
+        let mut next = |range: f32| {
+            seed = seed.wrapping_mul(1_664_525).wrapping_add(1_013_904_223);
+            (seed >> 8) as f32 / (1 << 24) as f32 * range
+        };
+        for i in 0..300 {
+            let corners = [0; 3].map(|_| (next(24.0), next(24.0)));
+            let choices = if i % 3 == 0 { 5.0 } else { window.len() as f32 };
+            let depths = [0; 3].map(|_| window[next(choices) as usize]);
+            // NDC z whose window depth 0.5 · z + 0.5 is the one chosen.
+            let Some(tri) = window_triangle_at(&target, corners, depths.map(|d| 2.0 * d - 1.0)) else { continue };
+            let scalar = z_buffer(&mut target, &tri, Path::Scalar);
+            assert!(z_buffer(&mut target, &tri, Path::Lanes) == scalar, "{samples} samples, {depths:?}: lanes differ");
+            let clamp_matters = z_buffer(&mut target, &tri, Path::Unclamped) != scalar;
+            let clamped = tri.depth_may_leave_range();
+            assert!(clamped || !clamp_matters, "{samples} samples, {depths:?}: the clamp was needed");
+            counts[if clamped { 1 + usize::from(clamp_matters) } else { 0 }] += 1;
+        }
+        // Each kind often enough: clamp-free, clamped without effect, clamped where it matters.
+        assert!(counts.iter().all(|&c| c > 20), "{samples} samples: {counts:?}");
     }
 }
