@@ -25,7 +25,7 @@ pub struct PixelCoverage<'a> {
 /// the centre's plus its offset through the edges' slopes, set up once per triangle: the
 /// integers [`super::rasterize_samples`] finds by moving the triangle. Which samples are
 /// covered is found four at a time in `i32` lanes when the triangle fits them
-/// ([`SampleLanes`]), and the samples' edge values are worked out only for pixels with one.
+/// (`SampleLanes`), and the samples' edge values are worked out only for pixels with one.
 pub fn rasterize_pixels(
     tri: &TriangleSetup,
     pattern: SamplePattern,
