@@ -33,6 +33,11 @@ pub fn orient2d(a: FixedPoint, b: FixedPoint, c: FixedPoint) -> i64 {
     (b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0])
 }
 
+/// A shift that puts an edge's `dx` above every bit of its `dy`, which is below `2^24` in
+/// magnitude (the fixed-point budget), so that `dx · 2^32 − dy` has the sign of `dx`, or of
+/// `−dy` when `dx` is 0: [`Edge::new`]'s fill-rule test without a jump.
+const OWNER_SHIFT: u32 = 32;
+
 /// One edge function `E(X, Y) = dx · X + dy · Y + c` in sub-pixel units, positive inside.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct Edge {
@@ -56,8 +61,11 @@ impl Edge {
     #[must_use]
     pub fn new(a: FixedPoint, b: FixedPoint) -> Self {
         let (dx, dy) = (a[1] - b[1], b[0] - a[0]);
-        let owns_centres_on_it = dx > 0 || (dx == 0 && dy < 0);
-        Self { dx, dy, c: -(dx * a[0] + dy * a[1]), min: if owns_centres_on_it { 0 } else { 1 } }
+        // `dx > 0 || (dx == 0 && dy < 0)` as the sign of one number: an edge's direction is
+        // a coin toss, and the jumps of `||` and `&&` on it were mispredicted (one thread,
+        // paired runs: cow −5 %, Igea 1080p −2 %, for 2 % more instructions).
+        let owns_centres_on_it = (dx << OWNER_SHIFT) - dy > 0;
+        Self { dx, dy, c: -(dx * a[0] + dy * a[1]), min: i64::from(!owns_centres_on_it) }
     }
 
     /// `E` at sub-pixel point `(x, y)`.

@@ -78,3 +78,21 @@ fn a_fan_piece_flipped_by_snapping_is_dropped_and_the_polygon_keeps_one_facing()
     assert!(out.interpolants[0].front_facing);
     assert!(setup_all(&quad, CullMode::Front).is_empty(), "the whole polygon is culled as front-facing");
 }
+
+/// The fill rule's owner test without jumps is `dx > 0 || (dx == 0 && dy < 0)` over the
+/// whole fixed-point budget: signs, zeros and the largest differences.
+#[test]
+fn an_edge_owns_its_centres_when_left_or_bottom() {
+    let limit = (crate::fixed::MAX_COORD_PX << crate::fixed::SUBPIXEL_BITS) * 2 - 1;
+    let values = [-limit, -limit + 1, -65_536, -257, -1, 0, 1, 256, 65_536, limit - 1, limit];
+    for dx in values {
+        for dy in values {
+            // The edge from a to b has dx = a.y − b.y and dy = b.x − a.x.
+            let (a, b) = ([0, dx], [dy, 0]);
+            let edge = Edge::new(a, b);
+            assert_eq!((edge.dx, edge.dy), (dx, dy));
+            let owns = dx > 0 || (dx == 0 && dy < 0);
+            assert_eq!(edge.min, i64::from(!owns), "dx {dx}, dy {dy}");
+        }
+    }
+}
