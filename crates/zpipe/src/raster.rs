@@ -126,6 +126,19 @@ pub fn resolve_sample_visibility(
             return;
         }
     }
+    resolve_samples_one_by_one(tri, id, depth_mode, pattern, tile);
+}
+
+/// [`resolve_sample_visibility`] sample by sample: [`rasterize_samples`] feeding
+/// [`fragment::resolve_visibility`]. Always inlined, as it was written in its caller.
+#[inline(always)]
+fn resolve_samples_one_by_one(
+    tri: &TriangleSetup,
+    id: u32,
+    depth_mode: DepthMode,
+    pattern: SamplePattern,
+    tile: &mut Tile<'_>,
+) {
     // A sample's triangle differs from `tri` only in its vertices and box (not in its edges'
     // slopes and minimums), so `tri`'s depth turns the sample's edge values into its depth.
     let depth = tri.edge_depth();
@@ -182,6 +195,8 @@ fn resolve_multisampled<const N: usize, const Z_BUFFER: bool>(args: LaneArgs<'_>
 /// triangle, and its edge values say so. `PAST_TILE` masks the lanes right of the tile's
 /// pixels, which a group reaches in a border tile whose width is not a multiple of a group:
 /// there the triangle may go on beyond the image, and the padding must stay untouched.
+/// `CLAMP` false leaves the depths unclamped, for a plane that stays in [0, 1]
+/// ([`resolve_multisampled`]).
 #[inline(never)]
 fn resolve_lanes<const N: usize, const PAST_TILE: bool, const Z_BUFFER: bool, const CLAMP: bool>(
     (tri, rect, id, depth_mode): LaneArgs<'_>,

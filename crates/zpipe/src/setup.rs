@@ -61,6 +61,7 @@ impl Edge {
     #[must_use]
     pub fn new(a: FixedPoint, b: FixedPoint) -> Self {
         let (dx, dy) = (a[1] - b[1], b[0] - a[0]);
+        debug_assert!(dx.abs() < 1 << OWNER_SHIFT && dy.abs() < 1 << OWNER_SHIFT, "outside the budget");
         // `dx > 0 || (dx == 0 && dy < 0)` as the sign of one number: an edge's direction is
         // a coin toss, and the jumps of `||` and `&&` on it were mispredicted (one thread,
         // paired runs: cow −5 %, Igea 1080p −2 %, for 2 % more instructions).

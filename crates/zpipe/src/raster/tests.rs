@@ -123,10 +123,7 @@ fn z_buffer(target: &mut Framebuffer, tri: &TriangleSetup, path: Path) -> Vec<(u
             _ => resolve_lanes::<16, false, true, false>(args, tile),
         }
     } else {
-        let depth = tri.edge_depth();
-        rasterize_samples(tri, pattern, tile, |_, e, _, sample| {
-            fragment::resolve_visibility(depth.at(e), id, mode, sample);
-        });
+        resolve_samples_one_by_one(tri, id, mode, pattern, tile);
     }
     tile.depth.iter().map(|d| d.to_bits()).zip(tile.visibility.iter().copied()).collect()
 }
