@@ -4,17 +4,19 @@
 //! shows). Out: the tile's colours. MSAA shades each pixel once per triangle its samples
 //! show, at the centre, and gives the colour to those samples; SSAA shades every sample.
 
+mod queue;
+
 use glam::Vec3;
 use wide::bytemuck::cast;
 use wide::i32x4;
 
+use self::queue::{Colors, Kind, Queue, Target};
 use super::fragment_at;
 use crate::fixed::{SUBPIXEL_ONE, pixel_centre};
 use crate::framebuffer::{NO_TRIANGLE, Tile};
 use crate::samples::SamplePattern;
 use crate::setup::{Edge, Interpolants, TriangleSetup};
-use crate::shader::{Fragment, Shader, Varyings};
-use crate::shading::real::LANES;
+use crate::shader::{Shader, Varyings};
 use crate::state::Antialias;
 
 /// The mask of the samples whose visibility in `ids` is `id`, four at a time.
@@ -33,6 +35,11 @@ fn samples_showing(ids: &[u32], id: u32) -> u32 {
 /// Sample ids compared at once: an `i32x4`.
 const ID_LANES: usize = 4;
 
+/// Up to this many samples a pixel, a mixed pixel's first two triangles are shaded without a
+/// loop. With more, pixels showing three or more are common enough that the loop measured
+/// faster (8×: 1.5 % a frame, one thread).
+const UNROLLED_MAX_SAMPLES: usize = 4;
+
 /// The triangle a run of pixels shows, with what shading each of them needs.
 #[derive(Clone, Copy)]
 struct Visible<'t, V> {
@@ -45,109 +52,6 @@ struct Visible<'t, V> {
 impl<'t, V: Varyings> Visible<'t, V> {
     fn new(id: u32, (tri, attrs): (&'t TriangleSetup, Interpolants<V>)) -> Self {
         Self { id, tri, edges: tri.edges(), attrs }
-    }
-}
-
-/// Fragments waiting to be shaded together: same draw, up to [`LANES`] of them, each with the
-/// pixel it is for and the samples of that pixel it colours.
-struct Batch<V> {
-    draw: u32,
-    fragments: [Fragment<V>; LANES],
-    targets: [Target; LANES],
-    len: usize,
-}
-
-/// What a fragment's target is: a whole pixel or a single sample, or some samples of a pixel.
-/// Also the index of the batch that collects such fragments.
-#[derive(Clone, Copy, PartialEq, Eq)]
-enum Kind {
-    Whole = 0,
-    Part = 1,
-}
-
-/// Where a fragment's colour goes: the pixel's offset in the tile and the mask of its
-/// samples, or one sample's colour index and its bit (in `u32`s, so that a target is as small
-/// as a `usize`).
-type Target = (u32, u32);
-
-impl<V: Varyings> Batch<V> {
-    /// Queues `fragment` for `target`, shading the batch with `shader(self.draw)` first when
-    /// it is full; returns how many fragments that shaded.
-    #[inline(always)]
-    fn push<'t, S: Shader<Varyings = V> + 't, const N: usize>(
-        &mut self,
-        (fragment, target): (Fragment<V>, Target),
-        shader: &impl Fn(u32) -> &'t S,
-        colors: &mut Colors<'_, N>,
-        kind: Kind,
-    ) -> u64 {
-        let shaded = if self.len == LANES { self.flush(shader(self.draw), colors, kind) } else { 0 };
-        (self.fragments[self.len], self.targets[self.len]) = (fragment, target);
-        self.len += 1;
-        shaded
-    }
-
-    /// Shades the queued fragments with `shader` and writes their colours; returns how many.
-    /// Always inlined: with two kinds of batch (MSAA) the compiler made it a call, and the
-    /// shader's batch entry another (4×, one thread: 4.93 → 4.90 ms).
-    #[inline(always)]
-    fn flush<S: Shader<Varyings = V>, const N: usize>(
-        &mut self,
-        shader: &S,
-        colors: &mut Colors<'_, N>,
-        kind: Kind,
-    ) -> u64 {
-        let mut shaded = [Vec3::ZERO; LANES];
-        shader.fragments(&self.fragments[..self.len], &mut shaded[..self.len]);
-        self.targets[..self.len].iter().zip(&shaded).for_each(|(&t, &c)| colors.write(t, c, kind));
-        std::mem::take(&mut self.len) as u64
-    }
-}
-
-/// Where the colours of a tile's fragments go: to pixels of `N` samples, or to single
-/// samples when `N` is 1 (a known count, so that a part of a pixel is written without a
-/// loop).
-struct Colors<'a, const N: usize> {
-    color: &'a mut [Vec3],
-    /// Colours per sample plane.
-    plane: usize,
-    /// Per pixel, whether its samples all have one colour, stored once (unused when `N` is 1).
-    uniform: &'a mut [bool],
-}
-
-impl<const N: usize> Colors<'_, N> {
-    /// The mask of all samples of a pixel.
-    const ALL: u32 = (1 << N) - 1;
-
-    /// Writes `c` to every sample of the pixels (or to the single samples) at `offsets`.
-    fn fill(&mut self, offsets: std::ops::Range<usize>, c: Vec3) {
-        if N > 1 {
-            self.uniform[offsets.clone()].fill(true);
-        }
-        self.color[offsets].fill(c);
-    }
-
-    /// Writes `c` to the samples in `mask` of the pixel at `offset` (or to the sample at
-    /// `offset`), a target of `kind`.
-    #[inline(always)]
-    fn write(&mut self, (offset, mask): Target, c: Vec3, kind: Kind) {
-        let offset = offset as usize;
-        if N == 1 {
-            self.color[offset] = c;
-            return;
-        }
-        if kind == Kind::Whole {
-            debug_assert_eq!(mask, Self::ALL);
-            (self.color[offset], self.uniform[offset]) = (c, true);
-            return;
-        }
-        // Every sample slot is stored, those outside the mask into the slot of the lowest
-        // sample in it (which gets `c` anyway): no branch per sample.
-        self.uniform[offset] = false;
-        let home = mask.trailing_zeros() as usize * self.plane + offset;
-        for s in 0..N {
-            self.color[if mask >> s & 1 == 1 { s * self.plane + offset } else { home }] = c;
-        }
     }
 }
 
@@ -212,15 +116,6 @@ struct Shading<'t, V, T, P, D> {
     /// next row the same few as this one: each is looked up about once per tile.
     recent: [Option<Visible<'t, V>>; RECENT],
     queue: Queue<V, D>,
-}
-
-/// Fragments on their way to the shader `shader(draw)`.
-struct Queue<V, D> {
-    shader: D,
-    /// Fragments for whole pixels (or single samples), and for some samples of a pixel:
-    /// apart, so that writing a batch's colours does not branch on which each is.
-    batches: [Option<Batch<V>>; 2],
-    shaded: u64,
 }
 
 impl<'t, S: Shader + 't, T, P, D> Shading<'t, S::Varyings, T, P, D>
@@ -354,12 +249,54 @@ where
         colors: &mut Colors<'_, N>,
     ) {
         let mut todo = (1u32 << N) - 1;
-        while todo != 0 {
-            let id = ids[todo.trailing_zeros() as usize];
-            let mask = samples_showing(ids, id);
-            todo &= !mask;
-            self.shade((id, xy), ((offset, mask), Kind::Part), background, colors);
+        let pixel = (ids, xy, offset);
+        if N > UNROLLED_MAX_SAMPLES {
+            while todo != 0 {
+                self.shade_next(&mut todo, pixel, background, colors);
+            }
+            return;
         }
+        // Nearly every such pixel shows two triangles (or one and the background), and it
+        // shows at least two: those are shaded without a loop, whose exit a predictor
+        // misses on about every pixel (cachegrind's branch model: 19 k a 4× frame).
+        self.shade_next(&mut todo, pixel, background, colors);
+        debug_assert_ne!(todo, 0, "a pixel with several triangles");
+        self.shade_next(&mut todo, pixel, background, colors);
+        if todo != 0 {
+            self.shade_rest(todo, pixel, background, colors);
+        }
+    }
+
+    /// [`Self::shade_mixed`]'s third triangle and on, out of line: a copy more of the
+    /// shading code in the row loop made its batches' colour writes a call.
+    #[cold]
+    #[inline(never)]
+    fn shade_rest<const N: usize>(
+        &mut self,
+        mut todo: u32,
+        pixel: (&[u32; N], (u32, u32), u32),
+        background: Option<Vec3>,
+        colors: &mut Colors<'_, N>,
+    ) {
+        while todo != 0 {
+            self.shade_next(&mut todo, pixel, background, colors);
+        }
+    }
+
+    /// Shades the samples of the pixel at `offset` that show the triangle (or background) of
+    /// the first sample in `todo`, and takes them out of it.
+    #[inline(always)]
+    fn shade_next<const N: usize>(
+        &mut self,
+        todo: &mut u32,
+        (ids, xy, offset): (&[u32; N], (u32, u32), u32),
+        background: Option<Vec3>,
+        colors: &mut Colors<'_, N>,
+    ) {
+        let id = ids[todo.trailing_zeros() as usize];
+        let mask = samples_showing(ids, id);
+        *todo &= !mask;
+        self.shade((id, xy), ((offset, mask), Kind::Part), background, colors);
     }
 
     /// Queues the fragments of triangle `id` for the `len` pixels of a row from `xy`, the first
@@ -409,43 +346,4 @@ fn look_up<'r, 't, V: Varyings>(
         *slot = Some(Visible::new(id, triangle(id)));
     }
     slot.as_ref().expect("just looked up")
-}
-
-impl<V: Varyings, D> Queue<V, D> {
-    /// The batch for fragments of `kind` of draw `draw`, shaded first if it holds another
-    /// draw's, and the draws' shaders. Built (from the fragment `first` gives) only for the
-    /// first fragment: a batch is several hundred bytes to copy.
-    #[inline(always)]
-    fn batch<'t, S: Shader<Varyings = V> + 't, const N: usize>(
-        &mut self,
-        draw: u32,
-        kind: Kind,
-        first: impl FnOnce() -> Fragment<V>,
-        colors: &mut Colors<'_, N>,
-    ) -> (&mut Batch<V>, &D)
-    where
-        D: Fn(u32) -> &'t S,
-    {
-        let b = match &mut self.batches[kind as usize] {
-            Some(b) => b,
-            batch => batch.insert(Batch { draw, fragments: [first(); LANES], targets: [(0, 0); LANES], len: 0 }),
-        };
-        if b.draw != draw {
-            self.shaded += b.flush((self.shader)(b.draw), colors, kind);
-            b.draw = draw;
-        }
-        (b, &self.shader)
-    }
-
-    /// Shades the queued fragments and writes their colours.
-    fn flush<'t, S: Shader<Varyings = V> + 't, const N: usize>(&mut self, colors: &mut Colors<'_, N>)
-    where
-        D: Fn(u32) -> &'t S,
-    {
-        for (b, kind) in self.batches.iter_mut().zip([Kind::Whole, Kind::Part]) {
-            if let Some(b) = b.as_mut() {
-                self.shaded += b.flush((self.shader)(b.draw), colors, kind);
-            }
-        }
-    }
 }
