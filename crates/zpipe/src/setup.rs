@@ -12,6 +12,10 @@
 //! `y = (1 − y_ndc) · height/2`, so row 0 is the top of the image and a triangle that is
 //! counter-clockwise in window space (front-facing) has a negative signed area here.
 
+mod edge;
+mod window;
+
+use self::edge::depth_minimums;
 use crate::clip::MAX_POLYGON;
 use crate::fixed::{self, first_pixel_at_or_after, last_pixel_at_or_before};
 use crate::framebuffer::PixelRect;
@@ -19,15 +23,8 @@ use crate::samples::Viewport;
 use crate::shader::{ClipVertex, Varyings};
 use crate::state::CullMode;
 
-mod depth;
-mod edge;
-mod window;
-
-use depth::depth_minimums;
-
-pub use depth::{CLAMP_FREE_MARGIN, DepthPlane, EdgeDepth, clamp_depth};
-pub use edge::{Edge, FixedPoint, orient2d};
-pub use window::{ScreenVertex, WindowVertex, to_window};
+pub use self::edge::{CLAMP_FREE_MARGIN, DepthPlane, Edge, EdgeDepth, FixedPoint, clamp_depth, orient2d};
+pub use self::window::{ScreenVertex, WindowVertex, to_window};
 
 /// What rasterization needs of a triangle: its coverage and depth.
 ///

@@ -1,5 +1,5 @@
-//! Clipping at the extremes: coordinates that are not finite draw nothing, degenerate ones
-//! neither panic, and whatever the clipper emits stays inside the fixed-point budget.
+//! Clipping at the extremes: coordinates that are not finite draw nothing, degenerate finite
+//! ones do not panic, and whatever the clipper emits stays inside the fixed-point budget.
 
 mod common;
 

@@ -2,8 +2,9 @@
 //!
 //! * The tiled rasterizer against the reference rasterizer, bit for bit, on random triangles
 //!   of every awkward kind.
-//! * Watertightness is in `watertight.rs`.
 //! * The fill rule on centres exactly on vertices and edges, as hand-drawn masks.
+//!
+//! Watertightness: `watertight.rs`.
 
 mod common;
 

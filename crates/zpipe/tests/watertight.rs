@@ -11,7 +11,8 @@ use proptest::{array, collection};
 use zpipe::CullMode;
 use zpipe::samples::SamplePattern;
 
-/// Sub-pixel units per pixel (8 sub-pixel bits).
+/// Sub-pixel units per pixel (8 sub-pixel bits), written out rather than taken from the
+/// crate: the test states the format it expects.
 const SUBPIXEL: i64 = 256;
 
 /// An axis-aligned rectangle in raster space, in sub-pixel units (y down, so `y0` is the top).
@@ -27,8 +28,7 @@ struct Rect {
 /// units, raster space) as the fill rule decides it: centres on the left and bottom edges
 /// are inside, centres on the right and top edges are not.
 fn rectangle_owns_centre(rect: Rect, x: u32, y: u32) -> bool {
-    let (cx, cy) = (i64::from(x) * SUBPIXEL + SUBPIXEL / 2, i64::from(y) * SUBPIXEL + SUBPIXEL / 2);
-    rect.x0 <= cx && cx < rect.x1 && rect.y0 < cy && cy <= rect.y1
+    rectangle_owns_sample(rect, x, y, [0, 0])
 }
 
 /// The clip-space position of a raster point in sub-pixel units. Sub-pixel values are exact in

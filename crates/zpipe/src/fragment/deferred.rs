@@ -35,10 +35,10 @@ fn samples_showing(ids: &[u32], id: u32) -> u32 {
 /// Sample ids compared at once: an `i32x4`.
 const ID_LANES: usize = 4;
 
-/// Up to this many samples a pixel, a mixed pixel's first two triangles are shaded without a
-/// loop. With more, pixels showing three or more are common enough that the loop measured
-/// faster (8×: 1.5 % a frame, one thread).
-const UNROLLED_MAX_SAMPLES: usize = 4;
+/// Up to this many samples a pixel, a mixed pixel's first two triangles are peeled off the
+/// loop over them. With more, pixels showing three or more are common enough that the plain
+/// loop measured faster (8×: 1.5 % a frame, one thread).
+const PEELED_MAX_SAMPLES: usize = 4;
 
 /// The triangle a run of pixels shows, with what shading each of them needs.
 #[derive(Clone, Copy)]
@@ -70,7 +70,7 @@ pub fn shade_tile<'t, S: Shader + 't>(
     background: Option<Vec3>,
     (pattern, antialias): (SamplePattern, Antialias),
 ) -> u64 {
-    let queue = Queue { shader, batches: [None, None], shaded: 0 };
+    let queue = Queue::new(shader);
     let mut shading = Shading { triangle, prefetch, recent: [None; RECENT], queue };
     let msaa = antialias == Antialias::Msaa;
     match tile.samples {
@@ -236,9 +236,10 @@ where
         }
     }
 
-    /// A pixel whose samples show several triangles: each is shaded once, for the samples
-    /// that show it. Inlined into the row loop: a call per pixel on an edge, with the
-    /// state it saves and restores, cost 2 % of a 4× frame (one thread, measured).
+    /// A pixel whose samples show several triangles (the background counts as one): each is
+    /// shaded once, for the samples that show it. Inlined into the row loop: a call per pixel
+    /// on an edge, with the state it saves and restores, cost 2 % of a 4× frame (one thread,
+    /// measured).
     #[inline(always)]
     fn shade_mixed<const N: usize>(
         &mut self,
@@ -248,9 +249,10 @@ where
         background: Option<Vec3>,
         colors: &mut Colors<'_, N>,
     ) {
-        let mut todo = (1u32 << N) - 1;
+        debug_assert_ne!(samples_showing(ids, ids[0]), Colors::<N>::ALL, "a pixel showing one id");
+        let mut todo = Colors::<N>::ALL;
         let pixel = (ids, xy, offset);
-        if N > UNROLLED_MAX_SAMPLES {
+        if N > PEELED_MAX_SAMPLES {
             while todo != 0 {
                 self.shade_next(&mut todo, pixel, background, colors);
             }
@@ -260,18 +262,18 @@ where
         // shows at least two: those are shaded without a loop, whose exit a predictor
         // misses on about every pixel (cachegrind's branch model: 19 k a 4× frame).
         self.shade_next(&mut todo, pixel, background, colors);
-        debug_assert_ne!(todo, 0, "a pixel with several triangles");
         self.shade_next(&mut todo, pixel, background, colors);
         if todo != 0 {
-            self.shade_rest(todo, pixel, background, colors);
+            self.shade_mixed_rest(todo, pixel, background, colors);
         }
     }
 
-    /// [`Self::shade_mixed`]'s third triangle and on, out of line: a copy more of the
-    /// shading code in the row loop made its batches' colour writes a call.
+    /// [`Self::shade_mixed`]'s third triangle and on, out of line: a third inlined copy of
+    /// the shading code made the compiler put the batches' colour writes out of line (3.0 M
+    /// instructions more a 4× frame).
     #[cold]
     #[inline(never)]
-    fn shade_rest<const N: usize>(
+    fn shade_mixed_rest<const N: usize>(
         &mut self,
         mut todo: u32,
         pixel: (&[u32; N], (u32, u32), u32),

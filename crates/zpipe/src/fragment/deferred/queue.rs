@@ -11,14 +11,20 @@ use crate::shading::real::LANES;
 
 /// Fragments on their way to the shader `shader(draw)`.
 pub(super) struct Queue<V, D> {
-    pub(super) shader: D,
+    shader: D,
     /// Fragments for whole pixels (or single samples), and for some samples of a pixel:
     /// apart, so that writing a batch's colours does not branch on which each is.
-    pub(super) batches: [Option<Batch<V>>; 2],
+    batches: [Option<Batch<V>>; 2],
+    /// Fragments shaded so far.
     pub(super) shaded: u64,
 }
 
 impl<V: Varyings, D> Queue<V, D> {
+    /// An empty queue to the shaders `shader(draw)`.
+    pub(super) fn new(shader: D) -> Self {
+        Self { shader, batches: [None, None], shaded: 0 }
+    }
+
     /// The batch for fragments of `kind` of draw `draw`, shaded first if it holds another
     /// draw's, and the draws' shaders. Built (from the fragment `first` gives) only for the
     /// first fragment: a batch is several hundred bytes to copy.
