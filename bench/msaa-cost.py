@@ -4,11 +4,15 @@
 Usage: bench/msaa-cost.py [--rounds 11] [--frames 300] [--threads 2] [--samples 4]
                           [--binary OTHER_ZPIPE ...] [SCENE.toml]
 
-Each round runs `zpipe render S --samples 1` and then `--samples N` (`--frames F --threads T
---json`) for this checkout's release binary and for every `--binary` given (an older build,
-say), so all runs see the same machine load; the table gives, per binary, the median over
-rounds of each run's median frame time and their ratio (issue 4's target: at most 1.6 for 4×
-MSAA on the default scene). The machine is shared and noisy: compare ratios from one run.
+Each round runs `zpipe render S --samples 1` and `--samples N` (`--frames F --threads T
+--json`) back to back, in alternating order, for this checkout's release binary and for every
+`--binary` given (an older build, say), so all runs see the same machine load. The table
+gives, per binary, the median over rounds of each run's median frame time, and the median
+and range of the rounds' own ratios (the N-sample run over the 1-sample run beside it, of
+their median frames and of their fastest):
+this host changes speed over seconds, which a ratio of two runs a moment apart survives and
+a ratio of medians over all rounds does not (issue 4's target: at most 1.6 for 4× MSAA on
+the default scene). Compare ratios from one run.
 """
 import argparse
 import json
@@ -21,11 +25,13 @@ ROOT = pathlib.Path(__file__).resolve().parent.parent
 ZPIPE = ROOT / "target" / "release" / "zpipe"
 
 
-def median_ms(binary, scene, samples, frames, threads):
+def frame_ms(binary, scene, samples, frames, threads):
+    """The run's median frame time and its fastest frame's."""
     command = [binary, "render", *([scene] if scene else []), "-o", "/dev/null", "--samples", str(samples),
                "--frames", str(frames), "--threads", str(threads), "--json"]
     out = subprocess.run(command, check=True, capture_output=True, text=True).stdout
-    return json.loads([line for line in out.splitlines() if line.startswith("{")][-1])["median_ms"]
+    run = json.loads([line for line in out.splitlines() if line.startswith("{")][-1])
+    return run["median_ms"], run["min_ms"]
 
 
 def main():
@@ -40,17 +46,25 @@ def main():
     subprocess.run(["cargo", "build", "--release", "-q", "-p", "zpipe-cli"], check=True, cwd=ROOT)
     binaries = [str(ZPIPE), *a.binary]
     times = {(b, n): [] for b in binaries for n in (1, a.samples)}
+    ratios = {b: [] for b in binaries}
+    fastest = {b: [] for b in binaries}
     for r in range(a.rounds):
         for b in binaries:
-            for n in (1, a.samples):
-                times[(b, n)].append(median_ms(b, a.scene, n, a.frames, a.threads))
+            order = (1, a.samples) if r % 2 == 0 else (a.samples, 1)
+            run = {n: frame_ms(b, a.scene, n, a.frames, a.threads) for n in order}
+            for n, (ms, _) in run.items():
+                times[(b, n)].append(ms)
+            ratios[b].append(run[a.samples][0] / run[1][0])
+            fastest[b].append(run[a.samples][1] / run[1][1])
         print(f"round {r + 1}/{a.rounds} done", file=sys.stderr)
-    print(f"| binary | 1 sample ms | {a.samples} samples ms | ratio |  ({a.threads} threads, "
-          f"{a.frames} frames, median of {a.rounds} rounds)")
-    print("| --- | --- | --- | --- |")
+    print(f"| binary | 1 sample ms | {a.samples} samples ms | ratio of medians | ratio, median of rounds "
+          f"(range) | fastest frames' ratio, median of rounds |  ({a.threads} threads, {a.frames} frames, {a.rounds} rounds)")
+    print("| --- | --- | --- | --- | --- | --- |")
     for b in binaries:
         one, many = statistics.median(times[(b, 1)]), statistics.median(times[(b, a.samples)])
-        print(f"| {b} | {one:.3f} | {many:.3f} | {many / one:.2f} |")
+        by_round = ratios[b]
+        print(f"| {b} | {one:.3f} | {many:.3f} | {many / one:.2f} | **{statistics.median(by_round):.2f}** "
+              f"({min(by_round):.2f}–{max(by_round):.2f}) | {statistics.median(fastest[b]):.2f} |")
 
 
 if __name__ == "__main__":
