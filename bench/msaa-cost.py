@@ -15,23 +15,15 @@ a ratio of medians over all rounds does not (issue 4's target: at most 1.6 for 4
 the default scene). Compare ratios from one run.
 """
 import argparse
-import json
 import pathlib
 import statistics
 import subprocess
 import sys
 
+from zpipe_run import frame_ms
+
 ROOT = pathlib.Path(__file__).resolve().parent.parent
 ZPIPE = ROOT / "target" / "release" / "zpipe"
-
-
-def frame_ms(binary, scene, samples, frames, threads):
-    """The run's median frame time and its fastest frame's."""
-    command = [binary, "render", *([scene] if scene else []), "-o", "/dev/null", "--samples", str(samples),
-               "--frames", str(frames), "--threads", str(threads), "--json"]
-    out = subprocess.run(command, check=True, capture_output=True, text=True).stdout
-    run = json.loads([line for line in out.splitlines() if line.startswith("{")][-1])
-    return run["median_ms"], run["min_ms"]
 
 
 def main():
@@ -51,7 +43,8 @@ def main():
     for r in range(a.rounds):
         for b in binaries:
             order = (1, a.samples) if r % 2 == 0 else (a.samples, 1)
-            run = {n: frame_ms(b, a.scene, n, a.frames, a.threads) for n in order}
+            args = [*([a.scene] if a.scene else []), "--frames", a.frames, "--threads", a.threads]
+            run = {n: frame_ms(b, [*args, "--samples", n]) for n in order}
             for n, (ms, _) in run.items():
                 times[(b, n)].append(ms)
             ratios[b].append(run[a.samples][0] / run[1][0])

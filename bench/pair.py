@@ -12,16 +12,9 @@ rounds does not, so a change of 2 % shows in 15–21 rounds. Compare the printed
 the absolute times.
 """
 import argparse
-import json
 import statistics
-import subprocess
 
-
-def frame_times(binary, args):
-    out = subprocess.run([binary, "render", *args, "-o", "/dev/null", "--json"],
-                         check=True, capture_output=True, text=True).stdout
-    run = json.loads([line for line in out.splitlines() if line.startswith("{")][-1])
-    return run["median_ms"], run["min_ms"]
+from zpipe_run import frame_ms
 
 
 def main():
@@ -36,7 +29,7 @@ def main():
     for r in range(a.rounds):
         runs = [None, None]
         for i in ((0, 1) if r % 2 == 0 else (1, 0)):
-            runs[i] = frame_times((a.old, a.new)[i], args)
+            runs[i] = frame_ms((a.old, a.new)[i], args)
         old, new = runs
         old_ms.append(old[0])
         new_ms.append(new[0])

@@ -15,13 +15,14 @@ target/native), as llvmpipe compiles its shaders for the CPU it runs on; the def
 uses only the x86-64 baseline (SSE2). `--binary` times another zpipe build in the same rounds
 (an older one, say), one more pair of columns each.
 """
-import os
 import argparse
-import json
+import os
 import pathlib
 import statistics
 import subprocess
 import sys
+
+from zpipe_run import frame_ms, last_json_line
 
 ROOT = pathlib.Path(__file__).resolve().parent.parent
 REF = ROOT.parent / "shared" / "reference" / "ref"
@@ -30,15 +31,8 @@ NATIVE_DIR = ROOT / "target" / "native"
 DEFAULT_SCENES = ["games101", "bunny_1080p", "igea_1080p", "igea_2160p"]
 
 
-def last_json_line(text):
-    return json.loads([line for line in text.splitlines() if line.startswith("{")][-1])
-
-
 def time_zpipe(binary, scene, frames, threads):
-    out = subprocess.run(
-        [binary, "render", scene, "-o", "/dev/null", "--frames", str(frames), "--threads", str(threads), "--json"],
-        check=True, capture_output=True, text=True).stdout
-    return last_json_line(out)["median_ms"]
+    return frame_ms(binary, [scene, "--frames", frames, "--threads", threads])[0]
 
 
 def time_llvmpipe(scene, frames, threads):
