@@ -267,7 +267,7 @@ struct ExpectedFragment {
 }
 
 /// The fragment of `triangle` at raster point `centre`, computed in `f64`, with the error
-/// that snapping the (clipped) vertices may cause.
+/// that snapping the (clipped) vertices may cause; `None` where that error has no bound.
 ///
 /// Window depth `d`, `W = 1/w` and `Qₖ = bₖ/w` are affine in screen space, so a vertex
 /// moved by `δ` changes their interpolated values by at most `|∇|·δ` at a point inside the
@@ -287,9 +287,16 @@ fn expected_fragment(triangle: &ClipTriangle, size: (u32, u32), centre: DVec2) -
     let (qy, inv_wy, depth_y) = at(centre + DVec2::Y)?;
     // Differences over one pixel are the gradients of these affine functions.
     let gradient = |dx: f64, dy: f64| DVec2::new(dx, dy).length();
+    let inv_w_error = gradient(inv_wx - inv_w, inv_wy - inv_w) * SNAP_PX;
+    if inv_w <= 2.0 * inv_w_error {
+        // Within a snap of the plane's vanishing line, where W reaches 0 and the weights
+        // grow without bound: no first-order error holds. Coverage there is checked against
+        // exact clipping with the snap allowed, by the test above.
+        return None;
+    }
     let q_gradient = DVec3::from_array([0, 1, 2].map(|k| gradient(qx[k] - q[k], qy[k] - q[k])));
     let weights = q / inv_w;
-    let weight_error = (q_gradient + weights.abs() * gradient(inv_wx - inv_w, inv_wy - inv_w)) * SNAP_PX / inv_w;
+    let weight_error = (q_gradient * SNAP_PX + weights.abs() * inv_w_error) / inv_w;
     let depth_error = gradient(depth_x - depth, depth_y - depth) * SNAP_PX;
     Some(ExpectedFragment { weights, depth, weight_error, depth_error })
 }

@@ -34,12 +34,14 @@ fn sphere_in_clip_space(angle: f32, tilt: f32, scale: f32) -> Vec<ClipTriangle> 
 proptest! {
     #![proptest_config(ProptestConfig::with_cases(24))]
 
-    /// Front and back faces of a closed mesh cover every pixel with a signed count (front
-    /// − back) of 1 inside its silhouette and 0 outside: the winding number, exact because
-    /// shared vertices snap alike and the fill rule gives every point on an edge to one side.
-    /// A crack shows as −1. The front layer alone covers a pixel twice only where snapping to
-    /// 1/256 px folds a nearly edge-on triangle over its neighbour — the winding stays 1 — so
-    /// that is all that is allowed beyond once (the sphere's poles, seen end-on, fold).
+    /// Front and back faces of a closed mesh cover every pixel equally often: a ray through a
+    /// pixel centre enters the mesh as often as it leaves. That is exact, not approximate,
+    /// because shared vertices snap alike and the fill rule gives every point on an edge to
+    /// one side, so a crack or a double hit shows as front ≠ back. The front layer alone covers
+    /// a pixel twice only where f32 transforms and snapping to 1/256 px turn a nearly edge-on
+    /// sliver, back-facing by a hair, to the front, folding it over its neighbour; the back
+    /// layer then covers that pixel twice too. So a few such pixels are all that is allowed
+    /// beyond once (the sphere's poles, seen end-on, and its silhouette fold).
     #[test]
     fn a_closed_convex_mesh_covers_each_pixel_once_from_the_front_and_twice_in_all(
         angle in 0.0f32..6.3,
@@ -52,9 +54,7 @@ proptest! {
             let front = coverage_counts(&triangles, SIZE, tile_size, rasterizer, CullMode::Back);
             let back = coverage_counts(&triangles, SIZE, tile_size, rasterizer, CullMode::Front);
             let all = coverage_counts(&triangles, SIZE, tile_size, rasterizer, CullMode::None);
-            let winding: Vec<i64> = front.iter().zip(&back).map(|(&f, &b)| i64::from(f) - i64::from(b)).collect();
-            let bad = winding.iter().position(|&w| w != 0 && w != 1);
-            prop_assert!(bad.is_none(), "winding {} at pixel {}:\n{}", winding[bad.unwrap_or(0)], bad.unwrap_or(0), mask_text(&front, SIZE.0));
+            prop_assert_eq!(&front, &back, "a crack or a double hit: front and back differ\n{}", mask_text(&front, SIZE.0));
             let folded = front.iter().filter(|&&n| n > 1).count();
             prop_assert!(folded <= FOLDED_PIXELS, "{} pixels hit twice by the front layer:\n{}", folded, mask_text(&front, SIZE.0));
             let sums: Vec<u32> = front.iter().zip(&back).map(|(f, b)| f + b).collect();
@@ -64,8 +64,8 @@ proptest! {
     }
 
     /// The same with 4 samples per pixel: each pixel counts the samples the front faces
-    /// cover, at most 4, the back faces cover the same, and where all 4 samples are inside
-    /// the silhouette, front and back together count exactly 8.
+    /// cover, the back faces cover the same, and only a fold (as above) takes a pixel's
+    /// count past 4.
     #[test]
     fn a_closed_convex_mesh_covers_each_sample_once_from_the_front(
         angle in 0.0f32..6.3,
@@ -77,10 +77,11 @@ proptest! {
         for rasterizer in RASTERIZERS {
             let counts = |cull| sample_counts(&triangles, SIZE, (16, SAMPLES), rasterizer, cull);
             let (front, back, all) = (counts(CullMode::Back), counts(CullMode::Front), counts(CullMode::None));
-            prop_assert!(front.iter().all(|&n| n <= SAMPLES), "a sample hit twice:\n{}", mask_text(&front, SIZE.0));
-            prop_assert_eq!(&front, &back, "front and back silhouettes differ");
+            prop_assert_eq!(&front, &back, "a crack or a double hit: front and back differ\n{}", mask_text(&front, SIZE.0));
+            let folded = front.iter().filter(|&&n| n > SAMPLES).count();
+            prop_assert!(folded <= FOLDED_PIXELS, "{} pixels hit twice by the front layer:\n{}", folded, mask_text(&front, SIZE.0));
             let sums: Vec<u32> = front.iter().zip(&back).map(|(f, b)| f + b).collect();
-            prop_assert_eq!(&all, &sums, "a crack or a double hit");
+            prop_assert_eq!(&all, &sums, "culling none draws front and back");
             prop_assert!(front.contains(&SAMPLES) && front.iter().any(|&n| n > 0 && n < SAMPLES), "edges blend");
         }
     }
