@@ -9,10 +9,9 @@ Each round runs `zpipe render S --samples 1` and `--samples N` (`--frames F --th
 `--binary` given (an older build, say), so all runs see the same machine load. The table
 gives, per binary, the median over rounds of each run's median frame time, and the median
 and range of the rounds' own ratios (the N-sample run over the 1-sample run beside it, of
-their median frames and of their fastest):
-this host changes speed over seconds, which a ratio of two runs a moment apart survives and
-a ratio of medians over all rounds does not (issue 4's target: at most 1.6 for 4× MSAA on
-the default scene). Compare ratios from one run.
+their median frames and of their fastest). This host changes speed over seconds, which a
+ratio of two runs a moment apart survives and a ratio of medians over all rounds does not.
+Issue 4's target: at most 1.6 for 4× MSAA on the default scene. Compare ratios from one run.
 """
 import argparse
 import pathlib

@@ -377,8 +377,9 @@ fn prepare_tile(tile: &mut Tile<'_>, clear: Option<Clear>, antialias: Antialias,
 }
 
 /// Triangle processing for a triangle with a vertex outside the clip volume (or without a
-/// window position): clip, then set up what survives.
-fn clip_and_set_up<V: Varyings>(
+/// window position): clip, then set up what survives. Public so that tests check the
+/// pipeline's own sequence of the two stages.
+pub fn clip_and_set_up<V: Varyings>(
     tri: [ClipVertex<V>; 3],
     (volume, viewport): Screen<'_>,
     cull: CullMode,

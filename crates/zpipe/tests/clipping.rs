@@ -289,9 +289,10 @@ fn expected_fragment(triangle: &ClipTriangle, size: (u32, u32), centre: DVec2) -
     let gradient = |dx: f64, dy: f64| DVec2::new(dx, dy).length();
     let inv_w_error = gradient(inv_wx - inv_w, inv_wy - inv_w) * SNAP_PX;
     if inv_w <= 2.0 * inv_w_error {
-        // Within a snap of the plane's vanishing line, where W reaches 0 and the weights
-        // grow without bound: no first-order error holds. Coverage there is checked against
-        // exact clipping with the snap allowed, by the test above.
+        // Within a snap of the plane's vanishing line (with the tolerances' factor of 2),
+        // where W reaches 0 and the weights grow without bound: no first-order error holds.
+        // Coverage there is checked against exact clipping, the snap allowed, by
+        // `triangles_crossing_the_near_plane_cover_their_clipped_projection`.
         return None;
     }
     let q_gradient = DVec3::from_array([0, 1, 2].map(|k| gradient(qx[k] - q[k], qy[k] - q[k])));

@@ -7,10 +7,11 @@ use common::{ClipTriangle, RASTERIZERS, any_magnitude, coverage_counts};
 use glam::Vec4;
 use proptest::array;
 use proptest::prelude::*;
-use zpipe::clip::{self, Classification, ClipVolume, clip_triangle};
+use zpipe::clip::ClipVolume;
+use zpipe::draw::clip_and_set_up;
 use zpipe::fixed::{MAX_COORD_PX, SUBPIXEL_BITS};
 use zpipe::framebuffer::PixelRect;
-use zpipe::setup::{SetUp, TriangleSetup, setup_polygon};
+use zpipe::setup::{SetUp, TriangleSetup};
 use zpipe::{ClipVertex, CullMode};
 
 #[test]
@@ -69,16 +70,7 @@ fn set_up_triangles(triangle: &ClipTriangle, (width, height): (u32, u32)) -> Vec
     let vertices = triangle.map(|position| ClipVertex { position, varyings: () });
     let viewport = PixelRect { x0: 0, y0: 0, x1: width, y1: height };
     let mut out = SetUp::default();
-    let volume = ClipVolume::new(width, height);
-    match clip::classify(&volume, &vertices) {
-        Classification::Outside => {}
-        Classification::Inside => setup_polygon(&vertices, viewport.into(), CullMode::None, 0, &mut out),
-        Classification::Crossing(planes) => {
-            if let Some(polygon) = clip_triangle(&volume, &vertices, planes) {
-                setup_polygon(polygon.vertices(), viewport.into(), CullMode::None, 0, &mut out);
-            }
-        }
-    }
+    clip_and_set_up(vertices, (&ClipVolume::new(width, height), viewport.into()), CullMode::None, 0, &mut out);
     out.triangles
 }
 

@@ -31,6 +31,23 @@ fn sphere_in_clip_space(angle: f32, tilt: f32, scale: f32) -> Vec<ClipTriangle> 
     mesh.triangles().iter().map(|t| t.map(|i| mvp * positions[i as usize].extend(1.0))).collect()
 }
 
+/// What the front, back and all faces of a closed mesh cover, counted in samples per pixel
+/// (`samples` of them), must show: front and back alike (a crack or a double hit breaks
+/// that), no more than [`FOLDED_PIXELS`] pixels past `samples`, and culling none drawing both.
+fn check_closed_mesh([front, back, all]: [&[u32]; 3], samples: u32) -> Result<(), TestCaseError> {
+    prop_assert_eq!(front, back, "a crack or a double hit: front and back differ\n{}", mask_text(front, SIZE.0));
+    let folded = front.iter().filter(|&&n| n > samples).count();
+    prop_assert!(
+        folded <= FOLDED_PIXELS,
+        "{} pixels hit twice by the front layer:\n{}",
+        folded,
+        mask_text(front, SIZE.0)
+    );
+    let sums: Vec<u32> = front.iter().zip(back).map(|(f, b)| f + b).collect();
+    prop_assert_eq!(all, &sums[..], "culling none draws front and back");
+    Ok(())
+}
+
 proptest! {
     #![proptest_config(ProptestConfig::with_cases(24))]
 
@@ -54,11 +71,7 @@ proptest! {
             let front = coverage_counts(&triangles, SIZE, tile_size, rasterizer, CullMode::Back);
             let back = coverage_counts(&triangles, SIZE, tile_size, rasterizer, CullMode::Front);
             let all = coverage_counts(&triangles, SIZE, tile_size, rasterizer, CullMode::None);
-            prop_assert_eq!(&front, &back, "a crack or a double hit: front and back differ\n{}", mask_text(&front, SIZE.0));
-            let folded = front.iter().filter(|&&n| n > 1).count();
-            prop_assert!(folded <= FOLDED_PIXELS, "{} pixels hit twice by the front layer:\n{}", folded, mask_text(&front, SIZE.0));
-            let sums: Vec<u32> = front.iter().zip(&back).map(|(f, b)| f + b).collect();
-            prop_assert_eq!(&all, &sums, "culling none draws front and back");
+            check_closed_mesh([&front, &back, &all], 1)?;
             prop_assert!(front.contains(&1), "the sphere is in view");
         }
     }
@@ -77,11 +90,7 @@ proptest! {
         for rasterizer in RASTERIZERS {
             let counts = |cull| sample_counts(&triangles, SIZE, (16, SAMPLES), rasterizer, cull);
             let (front, back, all) = (counts(CullMode::Back), counts(CullMode::Front), counts(CullMode::None));
-            prop_assert_eq!(&front, &back, "a crack or a double hit: front and back differ\n{}", mask_text(&front, SIZE.0));
-            let folded = front.iter().filter(|&&n| n > SAMPLES).count();
-            prop_assert!(folded <= FOLDED_PIXELS, "{} pixels hit twice by the front layer:\n{}", folded, mask_text(&front, SIZE.0));
-            let sums: Vec<u32> = front.iter().zip(&back).map(|(f, b)| f + b).collect();
-            prop_assert_eq!(&all, &sums, "culling none draws front and back");
+            check_closed_mesh([&front, &back, &all], SAMPLES)?;
             prop_assert!(front.contains(&SAMPLES) && front.iter().any(|&n| n > 0 && n < SAMPLES), "edges blend");
         }
     }

@@ -12,8 +12,7 @@ use crate::shading::real::LANES;
 /// Fragments on their way to the shader `shader(draw)`.
 pub(super) struct Queue<V, D> {
     shader: D,
-    /// Fragments for whole pixels (or single samples), and for some samples of a pixel:
-    /// apart, so that writing a batch's colours does not branch on which each is.
+    /// The batches of the two [`Kind`]s, indexed by it.
     batches: [Option<Batch<V>>; 2],
     /// Fragments shaded so far.
     pub(super) shaded: u64,
