@@ -168,17 +168,20 @@ fn resolve_lanes_for<const Z_BUFFER: bool>(args: LaneArgs<'_>, width: u32, tile:
     true
 }
 
-/// [`resolve_lanes`] with `N ≥ 4` samples, a lane group or more per pixel, and without the
-/// depth clamp in a z-buffer pass when the plane stays in [0, 1]
-/// ([`TriangleSetup::depth_may_leave_range`]): two of a group's 27 instructions, and the end
-/// of its longest chain (4× MSAA frames −3.5 %, one thread). With fewer samples a box has
-/// too few groups to pay for the test (one sample, bunny 1080p: +1 M instructions a frame).
+/// The lane loop for `N ≥ 4` samples, a lane group or more per pixel: with `N ≥ 8` the one
+/// that visits only each row's span ([`spans`]), and without the depth clamp in a z-buffer
+/// pass when the plane stays in [0, 1] ([`TriangleSetup::depth_may_leave_range`]): two of a
+/// group's 27 instructions, and the end of its longest chain (4× MSAA frames −3.5 %, one
+/// thread). With fewer samples a box has too few groups to pay for the test (one sample,
+/// bunny 1080p: +1 M instructions a frame).
 #[inline(always)]
 fn resolve_multisampled<const N: usize, const Z_BUFFER: bool>(args: LaneArgs<'_>, tile: &mut Tile<'_>) {
-    if Z_BUFFER && !args.0.depth_may_leave_range() {
-        resolve_lanes::<N, false, true, false>(args, tile);
-    } else {
-        resolve_lanes::<N, false, Z_BUFFER, true>(args, tile);
+    let unclamped = Z_BUFFER && !args.0.depth_may_leave_range();
+    match (N >= spans::MIN_SAMPLES, unclamped) {
+        (true, true) => spans::resolve_spans::<N, true, false>(args, tile),
+        (true, false) => spans::resolve_spans::<N, Z_BUFFER, true>(args, tile),
+        (false, true) => resolve_lanes::<N, false, true, false>(args, tile),
+        (false, false) => resolve_lanes::<N, false, Z_BUFFER, true>(args, tile),
     }
 }
 
@@ -213,7 +216,7 @@ fn resolve_lanes<const N: usize, const PAST_TILE: bool, const Z_BUFFER: bool, co
     // Edge values are kept less the fill rule's minimum, so that a lane is inside all three
     // edges iff none of them has its sign bit set; the depth plane takes them so too.
     let x1 = i32x4::splat(tile.rect.x1 as i32 - 1);
-    let depth = (f32x4::splat(tri.depth.base), tri.depth.slopes.map(f32x4::splat));
+    let depth = LaneDepth::of(tri);
     // A row's groups step its lanes right `steps` times; one step back by as much and down a
     // row starts the next row's lanes (exact integers, wrapping as the lanes do).
     let steps = (rect.x1 - x_start).div_ceil(pixels_per_group as u32);
@@ -244,13 +247,7 @@ fn resolve_lanes<const N: usize, const PAST_TILE: bool, const Z_BUFFER: bool, co
             // No branch on coverage: along a small triangle's edges it is a coin toss,
             // and a lane group that misses costs less than a mispredicted jump
             // (measured: −3 % per 1-sample frame, −4 % per 4× frame).
-            // All bits set in a lane outside: a shift, not a compare with a constant,
-            // which would hold one more register through the loop.
-            let outside = cast::<i32x4, f32x4>(outside >> SIGN_SHIFT);
-            let [e0, e1] = [0, 1].map(|i| e[i].round_float());
-            let z = depth.0 + depth.1[0] * e0 + depth.1[1] * e1;
-            let z = if CLAMP { clamp_depth(z) } else { z };
-            write_visible(group, outside, z, id, depth_mode);
+            resolve_group::<CLAMP>(e, outside, depth, group, (id, depth_mode));
             *e = [0, 1, 2].map(|i| e[i] + group_step[i]);
         }
         for lane in &mut lanes[..groups_per_pixel] {
@@ -258,6 +255,35 @@ fn resolve_lanes<const N: usize, const PAST_TILE: bool, const Z_BUFFER: bool, co
         }
         row_offset += tile.size as usize * N;
     }
+}
+
+/// The depth plane of a triangle in lanes: base and the slopes of edges 0 and 1.
+#[derive(Clone, Copy)]
+struct LaneDepth(f32x4, [f32x4; 2]);
+
+impl LaneDepth {
+    fn of(tri: &TriangleSetup) -> Self {
+        Self(f32x4::splat(tri.depth.base), tri.depth.slopes.map(f32x4::splat))
+    }
+}
+
+/// The visibility of one lane group with edge values `e`, of which `outside` has the sign
+/// bit set in the lanes outside the triangle.
+#[inline(always)]
+fn resolve_group<const CLAMP: bool>(
+    e: &[i32x4; 3],
+    outside: i32x4,
+    depth: LaneDepth,
+    group: (&mut [f32; LANES], &mut [u32; LANES]),
+    (id, depth_mode): (u32, DepthMode),
+) {
+    // All bits set in a lane outside: a shift, not a compare with a constant, which would
+    // hold one more register through the loop.
+    let outside = cast::<i32x4, f32x4>(outside >> SIGN_SHIFT);
+    let [e0, e1] = [0, 1].map(|i| e[i].round_float());
+    let z = depth.0 + depth.1[0] * e0 + depth.1[1] * e1;
+    let z = if CLAMP { clamp_depth(z) } else { z };
+    write_visible(group, outside, z, id, depth_mode);
 }
 
 /// The constants of [`resolve_lanes`]'s lanes: the pixel (right of the group's first) of each
@@ -359,6 +385,7 @@ fn write_ids(ids: &mut [u32; LANES], kept: f32x4, id: u32) {
 }
 
 mod pixels;
+mod spans;
 #[cfg(test)]
 mod tests;
 

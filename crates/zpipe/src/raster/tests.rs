@@ -166,3 +166,35 @@ fn depths_at_the_ends_of_the_range_match_the_scalar_path_clamped_or_not() {
         assert!(counts.iter().all(|&c| c > 20), "{samples} samples: {counts:?}");
     }
 }
+
+/// The lanes of a row's span ([`spans`], from 8 samples on) skip no covered sample: with
+/// corners on the 1/16-pixel grid of the sample offsets (in a 32-pixel image, where window
+/// and NDC positions convert exactly) edges run through samples, and slivers, nearly
+/// horizontal and nearly vertical edges put a row's crossings anywhere. Every triangle
+/// leaves the sample-by-sample path's depths and ids.
+#[test]
+fn row_spans_skip_no_covered_sample() {
+    for samples in [4, 8, 16] {
+        let mut target = Framebuffer::multisampled(32, 32, 32, samples).expect("a small framebuffer");
+        let (mut seed, mut drawn) = (777u32, 0);
+        let mut next = |n: u32| {
+            seed = seed.wrapping_mul(1_664_525).wrapping_add(1_013_904_223);
+            (seed >> 8) % n
+        };
+        for i in 0..900 {
+            let mut grid = |pixels: u32| next(pixels * 16) as f32 / 16.0;
+            let a = (grid(32), grid(32));
+            let corners = match i % 4 {
+                0 => [a, (grid(32), grid(32)), (grid(32), grid(32))],
+                1 => [a, (a.0 + grid(2) - 1.0, a.1 + grid(2) - 1.0), (grid(32), grid(32))],
+                2 => [a, (grid(32), a.1 + grid(1)), (grid(32), grid(32))],
+                _ => [a, (a.0 + grid(1), grid(32)), (grid(32), grid(32))],
+            };
+            let Some(tri) = window_triangle_at(&target, corners, [0.0; 3]) else { continue };
+            let scalar = z_buffer(&mut target, &tri, Path::Scalar);
+            assert!(z_buffer(&mut target, &tri, Path::Lanes) == scalar, "{samples} samples, {corners:?}: lanes differ");
+            drawn += 1;
+        }
+        assert!(drawn > 600, "{samples} samples: only {drawn} triangles");
+    }
+}
