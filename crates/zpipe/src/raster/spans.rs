@@ -107,7 +107,8 @@ impl RowSpans {
         let lanes =
             |f: &dyn Fn(&Edge) -> i64| i32x4::from([f(&edges[0]) as i32, f(&edges[1]) as i32, f(&edges[2]) as i32, 0]);
         let (dx, dy) = (lanes(&|e| e.dx).round_float(), lanes(&|e| e.dy).round_float());
-        // The most an offset adds to an edge's value: exact in `f32`, below 2⁷ · 2¹⁵.
+        // The most an offset adds to an edge's value: exact in `f32`, as offsets are below 2⁷
+        // sub-pixels and the lanes' slopes below 2¹⁴ (`MAX_EXTENT_X8`).
         let reach = offsets
             .fold(f32x4::splat(f32::NEG_INFINITY), |most, [ox, oy]| most.fast_max(dx * ox as f32 + dy * oy as f32));
         let per_pixel = dx * SUBPIXEL_ONE as f32;
@@ -130,8 +131,9 @@ impl RowSpans {
     pub(super) fn next_row(&mut self) -> (usize, usize) {
         let crossing = self.values.round_float() * self.scale;
         self.values += self.row_step;
-        // The span starts at the largest entering crossing `s`, ends at the smallest leaving
-        // one `e`: `crossing` holds `s` and `−e`, so both are a maximum. Lane 3 is −∞ in both.
+        // The span starts at the largest entering crossing `s` and ends at the smallest
+        // leaving one `e`; a leaving edge's lane holds `−e`, so both are maximums, found
+        // for the two at once. Lane 3 is −∞ in both.
         let (starts, ends) = (crossing.fast_min(self.entering), crossing.fast_min(self.leaving));
         let pairs = starts.unpack_lo(ends).fast_max(starts.unpack_hi(ends));
         let [s0, e0, s1, e1] = pairs.to_array();
