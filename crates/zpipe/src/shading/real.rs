@@ -212,9 +212,9 @@ impl PowUniform {
     pub fn new(p: f32) -> Self {
         // Below 2^(−127/p), p · log2 x < −127 exactly and below −126 as computed (its error
         // is far under 1): `exp2` flushes it to 0. The factor keeps the bound below the true
-        // one despite `exp2`'s own error, for any `p`.
+        // one despite the roundings of `−127 / p` and in `exp2_below`, for any `p`.
         let underflow =
-            if p > 0.0 { exp2(UNDERFLOW_EXPONENT / p) * (1.0 - UNDERFLOW_MARGIN) } else { f32::NEG_INFINITY };
+            if p > 0.0 { exp2_below(UNDERFLOW_EXPONENT / p) * (1.0 - UNDERFLOW_MARGIN) } else { f32::NEG_INFINITY };
         Self { p, underflow }
     }
 
@@ -225,9 +225,25 @@ impl PowUniform {
     }
 }
 
+/// A lower bound of `2^y` for `y ≤ 0`, within 6.2 % of it, in a few instructions (it is
+/// worked out per batch): the float whose bits are `(y + 127) · 2²³` is `2^⌊y⌋ · (1 + f)` for
+/// `f = y − ⌊y⌋`, at most [`BITS_OVER_EXP2`] times `2^f · 2^⌊y⌋`. 0 below the normal range.
+fn exp2_below(y: f32) -> f32 {
+    if y < -126.0 {
+        return 0.0;
+    }
+    f32::from_bits(((y + 127.0) * MANTISSA_SCALE) as u32) / BITS_OVER_EXP2
+}
+
+/// `2²³`: one unit of an `f32` exponent field, in mantissa steps.
+const MANTISSA_SCALE: f32 = (1 << 23) as f32;
+/// The largest `(1 + f) / 2^f` for `f` in [0, 1), at `f = 1 / ln 2 − 1` (1.061475), rounded up.
+const BITS_OVER_EXP2: f32 = 1.0615;
+
 /// A result `2^y` with `y` below this is surely below the normal range.
 const UNDERFLOW_EXPONENT: f32 = -127.0;
-/// The relative safety margin of [`PowUniform`]'s underflow bound: far above `exp2`'s error.
+/// The relative safety margin of [`PowUniform`]'s underflow bound: above the 1.0e-5 that
+/// rounding `−127 / p` and `y + 127` can move `2^y` by.
 const UNDERFLOW_MARGIN: f32 = 1.0 / 65536.0;
 
 #[cfg(test)]
@@ -259,6 +275,22 @@ mod tests {
             assert_eq!(wide_pow.as_array()[i].to_bits(), pow(x, 150.0).to_bits(), "pow lane {i}");
             assert_eq!(wide_log.as_array()[i].to_bits(), log2(x + 0.5).to_bits(), "log2 lane {i}");
             assert_eq!(wide_exp.as_array()[i].to_bits(), exp2(x * 40.0 - 30.0).to_bits(), "exp2 lane {i}");
+        }
+    }
+
+    /// Below `2^y` and within [`BITS_OVER_EXP2`] of it (less the rounding of `y + 127`,
+    /// 2⁻¹⁸), over the range, on both sides of every integer and at the worst fraction.
+    #[test]
+    fn exp2_below_is_a_close_lower_bound() {
+        let worst = 1.0 / std::f64::consts::LN_2 - 1.0;
+        let fractions = [0.0, 1e-6, 0.25, worst, 0.5, 0.75, 1.0 - 1e-6];
+        for y in (-126..=0).flat_map(|k| fractions.map(|f| (f64::from(k) - f) as f32)) {
+            let (got, exact) = (f64::from(exp2_below(y)), 2f64.powf(f64::from(y)));
+            if y < -126.0 {
+                assert_eq!(got, 0.0, "2^{y}");
+            } else {
+                assert!(got <= exact && got * f64::from(BITS_OVER_EXP2) >= exact * (1.0 - 1e-5), "2^{y}: {got}");
+            }
         }
     }
 
