@@ -7,11 +7,11 @@
 //! error, so a span only ever errs towards visiting a group: the lanes' exact integers still
 //! decide every sample, and the result is [`super::resolve_lanes`]'s bit for bit.
 //!
-//! It pays where a pixel is two lane groups or more. At 4× it cuts 5 % of a frame's
+//! It pays where a pixel is two lane groups or more: 8× frames −9 % in time, 16× −16 %
+//! (interleaved runs, two threads; BENCHMARKS.md). At 4× it cuts 5 % of a frame's
 //! instructions (47.8 → 45.4 M) but no time: a row's loop now ends after a different count
 //! each row, a mispredicted jump per row where the box's rows all had the same count, and
-//! the span's own 50 instructions a row. At 16× it takes 14–18 % off a frame, at 8× 3–6 %
-//! (interleaved runs, two threads; BENCHMARKS.md).
+//! a row with a span costs about 70 instructions more.
 
 use wide::{f32x4, i32x4};
 
@@ -25,8 +25,8 @@ use crate::state::DepthMode;
 /// The fewest samples per pixel for which [`resolve_spans`] is the lane loop.
 pub(super) const MIN_SAMPLES: usize = 2 * LANES;
 
-/// [`super::resolve_lanes`] for `N ≥ 4` samples (a lane group or more per pixel), visiting in
-/// each row only the pixels of its [`RowSpans`]: the lanes of a row's span start from the
+/// [`super::resolve_lanes`] for `N ≥ 4` samples (a lane group or more per pixel; used from
+/// [`MIN_SAMPLES`]), visiting in each row only the pixels of its [`RowSpans`]: the lanes of a row's span start from the
 /// box's first pixel's values plus the span's start through the edges' slopes, the same
 /// integers as the steps to it.
 #[inline(never)]
@@ -69,11 +69,14 @@ pub(super) fn resolve_spans<const N: usize, const Z_BUFFER: bool, const CLAMP: b
     }
 }
 
-/// Margin, in pixels, on each end of a span. An edge's crossing `−v / |d|` is `f32(v)` times
-/// `f32(−1 / |d|)`, three roundings of at most 2⁻²⁴ of it, and adding 1 one more: within a
-/// box's 65 pixels (2⁷) that is below 2⁻¹⁵ of a pixel. A crossing farther out keeps its sign
-/// and clamps to the same end of the box.
+/// Margin, in pixels, on each end of a span. An edge's crossing `−v / |d|` (`d` its change
+/// per pixel) is `f32(v)` times `f32(−1 / |d|)`, three roundings of at most 2⁻²⁴ of it, and
+/// adding 1 one more: within a box's 65 pixels that is at most 2⁻¹⁵ of a pixel. A crossing
+/// farther out keeps its sign and clamps to the same end of the box.
 const SPAN_MARGIN: f32 = 1.0 / 1024.0;
+
+/// The sign bit in the lane of a span's bounds that holds minus its end: flipped, the end.
+const NEGATE_END: [f32; 4] = [0.0, -0.0, 0.0, 0.0];
 
 /// The columns, from the box's first, where some sample of the pixel may be inside all
 /// three edges, row after row.
@@ -107,8 +110,8 @@ impl RowSpans {
         let lanes =
             |f: &dyn Fn(&Edge) -> i64| i32x4::from([f(&edges[0]) as i32, f(&edges[1]) as i32, f(&edges[2]) as i32, 0]);
         let (dx, dy) = (lanes(&|e| e.dx).round_float(), lanes(&|e| e.dy).round_float());
-        // The most an offset adds to an edge's value: exact in `f32`, as offsets are below 2⁷
-        // sub-pixels and the lanes' slopes below 2¹⁴ (`MAX_EXTENT_X8`).
+        // The most an offset adds to an edge's value: exact in `f32`, as offsets are at most
+        // 2⁷ sub-pixels and the lanes' slopes at most 2¹⁴ (`MAX_EXTENT_X8`).
         let reach = offsets
             .fold(f32x4::splat(f32::NEG_INFINITY), |most, [ox, oy]| most.fast_max(dx * ox as f32 + dy * oy as f32));
         let per_pixel = dx * SUBPIXEL_ONE as f32;
@@ -141,7 +144,7 @@ impl RowSpans {
         // Column `c` may be inside when `s ≤ c ≤ e`: from `⌈s⌉` to `⌊e⌋ + 1`, which are
         // `⌊s − margin⌋ + 1` and `⌊e + margin⌋ + 1` or wider; truncating `x + 1` is
         // `⌊x⌋ + 1` for `x > −1`, hence the clamp to [0, width] after adding 1.
-        let bounds = (bounds ^ f32x4::from([0.0, -0.0, 0.0, 0.0])) + self.round;
+        let bounds = (bounds ^ f32x4::from(NEGATE_END)) + self.round;
         let [start, end, ..] = bounds.fast_max(f32x4::ZERO).fast_min(self.width).fast_trunc_int().to_array();
         (start as usize, end.max(start) as usize)
     }

@@ -167,34 +167,82 @@ fn depths_at_the_ends_of_the_range_match_the_scalar_path_clamped_or_not() {
     }
 }
 
-/// The lanes of a row's span ([`spans`], from 8 samples on) skip no covered sample: with
-/// corners on the 1/16-pixel grid of the sample offsets (in a 32-pixel image, where window
-/// and NDC positions convert exactly) edges run through samples, and slivers, nearly
-/// horizontal and nearly vertical edges put a row's crossings anywhere. Every triangle
-/// leaves the sample-by-sample path's depths and ids.
+/// Triangles for the span tests: corners on the 1/16-pixel grid of the sample offsets (in a
+/// 32-pixel image, where window and NDC positions convert exactly), so that edges run
+/// through samples, and slivers, nearly horizontal and nearly vertical edges, which put a
+/// row's crossings anywhere.
+fn span_test_triangles(target: &Framebuffer, count: u32) -> Vec<TriangleSetup> {
+    let mut seed = 777u32;
+    let mut next = |n: u32| {
+        seed = seed.wrapping_mul(1_664_525).wrapping_add(1_013_904_223);
+        (seed >> 8) % n
+    };
+    let mut grid = |pixels: u32| next(pixels * 16) as f32 / 16.0;
+    let corners = |i: u32, grid: &mut dyn FnMut(u32) -> f32| {
+        let a = (grid(32), grid(32));
+        match i % 4 {
+            0 => [a, (grid(32), grid(32)), (grid(32), grid(32))],
+            1 => [a, (a.0 + grid(2) - 1.0, a.1 + grid(2) - 1.0), (grid(32), grid(32))],
+            2 => [a, (grid(32), a.1 + grid(1)), (grid(32), grid(32))],
+            _ => [a, (a.0 + grid(1), grid(32)), (grid(32), grid(32))],
+        }
+    };
+    (0..count).filter_map(|i| window_triangle_at(target, corners(i, &mut grid), [0.0; 3])).collect()
+}
+
+/// Each row's span holds every column with a sample inside the triangle (found here sample
+/// by sample in `i64`), and is seldom wider: over all rows, less than half a column more at
+/// the two ends together on average (measured: 0.13–0.18).
+#[test]
+fn row_spans_hold_every_covered_column_and_little_more() {
+    for samples in [4, 8, 16] {
+        let target = Framebuffer::multisampled(32, 32, 32, samples).expect("a small framebuffer");
+        let pattern = target.sample_pattern();
+        let (mut rows, mut slack) = (0, 0);
+        for tri in span_test_triangles(&target, 300).iter().filter(|tri| fits_lanes(tri)) {
+            let (edges, rect) = (tri.edges(), tri.bbox.intersect(target.rect()).expect("a triangle in the image"));
+            let (cx, cy) = (pixel_centre(i64::from(rect.x0)), pixel_centre(i64::from(rect.y0)));
+            let first = edges.map(|e| (e.at(cx, cy) - e.min) as i32);
+            let mut spans = spans::RowSpans::new(&edges, first, pattern.offsets(), rect.x1 - rect.x0);
+            for y in rect.y0..rect.y1 {
+                let (start, end) = spans.next_row();
+                let covered = |x: u32| {
+                    pattern.offsets().any(|[ox, oy]| {
+                        let at =
+                            [pixel_centre(i64::from(x)) + i64::from(ox), pixel_centre(i64::from(y)) + i64::from(oy)];
+                        edges.iter().all(|e| e.covers(e.at(at[0], at[1])))
+                    })
+                };
+                let columns: Vec<usize> =
+                    (rect.x0..rect.x1).filter(|&x| covered(x)).map(|x| (x - rect.x0) as usize).collect();
+                if let (Some(&lo), Some(&hi)) = (columns.first(), columns.last()) {
+                    assert!(start <= lo && hi < end, "{samples} samples, row {y}: {start}..{end} misses {columns:?}");
+                    slack += (end - start) - (hi + 1 - lo);
+                } else {
+                    slack += end - start;
+                }
+                rows += 1;
+            }
+        }
+        assert!(rows > 2000 && 2 * slack < rows, "{samples} samples: {slack} columns of slack over {rows} rows");
+    }
+}
+
+/// The lanes of a row's span ([`spans`], from 8 samples on) skip no covered sample: every
+/// span test triangle leaves the sample-by-sample path's depths and ids.
 #[test]
 fn row_spans_skip_no_covered_sample() {
     for samples in [4, 8, 16] {
         let mut target = Framebuffer::multisampled(32, 32, 32, samples).expect("a small framebuffer");
-        let (mut seed, mut drawn) = (777u32, 0);
-        let mut next = |n: u32| {
-            seed = seed.wrapping_mul(1_664_525).wrapping_add(1_013_904_223);
-            (seed >> 8) % n
-        };
-        for i in 0..900 {
-            let mut grid = |pixels: u32| next(pixels * 16) as f32 / 16.0;
-            let a = (grid(32), grid(32));
-            let corners = match i % 4 {
-                0 => [a, (grid(32), grid(32)), (grid(32), grid(32))],
-                1 => [a, (a.0 + grid(2) - 1.0, a.1 + grid(2) - 1.0), (grid(32), grid(32))],
-                2 => [a, (grid(32), a.1 + grid(1)), (grid(32), grid(32))],
-                _ => [a, (a.0 + grid(1), grid(32)), (grid(32), grid(32))],
-            };
-            let Some(tri) = window_triangle_at(&target, corners, [0.0; 3]) else { continue };
-            let scalar = z_buffer(&mut target, &tri, Path::Scalar);
-            assert!(z_buffer(&mut target, &tri, Path::Lanes) == scalar, "{samples} samples, {corners:?}: lanes differ");
-            drawn += 1;
+        let triangles = span_test_triangles(&target, 900);
+        assert!(triangles.len() > 600, "{samples} samples: only {} triangles", triangles.len());
+        for tri in &triangles {
+            let scalar = z_buffer(&mut target, tri, Path::Scalar);
+            assert!(
+                z_buffer(&mut target, tri, Path::Lanes) == scalar,
+                "{samples} samples, {:?}: lanes differ",
+                tri.vertices
+            );
         }
-        assert!(drawn > 600, "{samples} samples: only {drawn} triangles");
     }
 }

@@ -181,10 +181,10 @@ fn exp2_near_zero<R: Real>(f: R) -> R {
 /// `2^y`; 0 below the normal range, `2^127` at most.
 #[inline]
 pub fn exp2<R: Real>(y: R) -> R {
-    let y = y.clamp(-127.0, 127.0);
+    let y = y.clamp(-(EXPONENT_BIAS as f32), EXPONENT_BIAS as f32);
     let whole = (y + R::splat(ROUND_MAGIC)) - R::splat(ROUND_MAGIC);
-    let value = exp2_near_zero(y - whole) * R::exp2_integer(whole.max(R::splat(-126.0)));
-    y.select_lt(R::splat(-126.0), R::splat(0.0), value)
+    let value = exp2_near_zero(y - whole) * R::exp2_integer(whole.max(R::splat(MIN_NORMAL_EXPONENT)));
+    y.select_lt(R::splat(MIN_NORMAL_EXPONENT), R::splat(0.0), value)
 }
 
 /// `x^p` for `x ≥ 0` and `p > 0`: `2^(p · log2 x)`, 0 where `x` or the result is below the
@@ -198,7 +198,8 @@ pub fn pow<R: Real>(x: R, p: R) -> R {
 
 /// `x ↦ x^p` as [`pow`] for one exponent `p` in every lane, without evaluating it when every
 /// lane underflows to 0 (as `pow` would give): a sharp highlight (`p = 150`) is 0 wherever
-/// `x < 0.556`, over most of a surface, so most batches skip `log2` and `exp2`.
+/// `x < 0.556`, over much of a surface, so many batches (all lanes below a bound of 0.543)
+/// skip `log2` and `exp2`.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct PowUniform {
     p: f32,
@@ -229,14 +230,16 @@ impl PowUniform {
 /// worked out per batch): the float whose bits are `(y + 127) · 2²³` is `2^⌊y⌋ · (1 + f)` for
 /// `f = y − ⌊y⌋`, at most [`BITS_OVER_EXP2`] times `2^f · 2^⌊y⌋`. 0 below the normal range.
 fn exp2_below(y: f32) -> f32 {
-    if y < -126.0 {
+    if y < MIN_NORMAL_EXPONENT {
         return 0.0;
     }
-    f32::from_bits(((y + 127.0) * MANTISSA_SCALE) as u32) / BITS_OVER_EXP2
+    f32::from_bits(((y + EXPONENT_BIAS as f32) * MANTISSA_SCALE) as u32) / BITS_OVER_EXP2
 }
 
+/// The exponent of the smallest normal `f32`.
+const MIN_NORMAL_EXPONENT: f32 = (1 - EXPONENT_BIAS) as f32;
 /// `2²³`: one unit of an `f32` exponent field, in mantissa steps.
-const MANTISSA_SCALE: f32 = (1 << 23) as f32;
+const MANTISSA_SCALE: f32 = (1 << MANTISSA_BITS) as f32;
 /// The largest `(1 + f) / 2^f` for `f` in [0, 1), at `f = 1 / ln 2 − 1` (1.061475), rounded up.
 const BITS_OVER_EXP2: f32 = 1.0615;
 
@@ -278,13 +281,18 @@ mod tests {
         }
     }
 
-    /// Below `2^y` and within [`BITS_OVER_EXP2`] of it (less the rounding of `y + 127`,
-    /// 2⁻¹⁸), over the range, on both sides of every integer and at the worst fraction.
+    /// Below `2^y` and within [`BITS_OVER_EXP2`] of it (less 10⁻⁵ for the rounding of
+    /// `y + 127`, at most 2⁻¹⁸ in `y`), over the range: at every integer, an ulp to either
+    /// side, and at fractions between, the worst among them.
     #[test]
     fn exp2_below_is_a_close_lower_bound() {
         let worst = 1.0 / std::f64::consts::LN_2 - 1.0;
-        let fractions = [0.0, 1e-6, 0.25, worst, 0.5, 0.75, 1.0 - 1e-6];
-        for y in (-126..=0).flat_map(|k| fractions.map(|f| (f64::from(k) - f) as f32)) {
+        let ulp = |y: f32, k: i32| f32::from_bits(y.to_bits().wrapping_add_signed(k));
+        let near = |k: i32| {
+            let y = k as f32;
+            [ulp(y, -1), y, ulp(y, 1)].into_iter().chain([0.25, worst, 0.5, 0.75].map(|f| (f64::from(k) - f) as f32))
+        };
+        for y in (-127..=0).flat_map(near).filter(|&y| y <= 0.0) {
             let (got, exact) = (f64::from(exp2_below(y)), 2f64.powf(f64::from(y)));
             if y < -126.0 {
                 assert_eq!(got, 0.0, "2^{y}");
@@ -294,19 +302,23 @@ mod tests {
         }
     }
 
-    /// Around the point where `x^p` leaves the normal range, in steps of a few ulps, with
-    /// every lane alike so that a skip would show.
+    /// Around the point where `x^p` leaves the normal range and around the skip's bound
+    /// (6 % below it), in steps of a few ulps, with every lane alike so that a skip would
+    /// show; below the bound, `pow` itself gives 0.
     #[test]
     fn pow_uniform_has_the_bits_of_pow_even_where_it_skips() {
         for &p in &[0.5f32, 1.0, 5.0, 30.0, 150.0, 1000.0, 1e5] {
             let pow_uniform = PowUniform::new(p);
             let edge = 2f64.powf(-126.0 / f64::from(p)) as f32;
-            for k in -2000..=2000 {
-                let x = f32::from_bits(edge.to_bits().wrapping_add_signed(k * 16)).max(0.0);
-                let want = pow(x, p).to_bits();
-                assert_eq!(pow_uniform.of(x).to_bits(), want, "{x}^{p}");
-                let lanes = pow_uniform.of(f32x8::splat(x)).to_array();
-                assert!(lanes.iter().all(|l| l.to_bits() == want), "{x}^{p} in lanes");
+            for around in [edge, pow_uniform.underflow.max(0.0)] {
+                for k in -2000..=2000 {
+                    let x = f32::from_bits(around.to_bits().wrapping_add_signed(k * 16)).max(0.0);
+                    let want = pow(x, p).to_bits();
+                    assert_eq!(pow_uniform.of(x).to_bits(), want, "{x}^{p}");
+                    let lanes = pow_uniform.of(f32x8::splat(x)).to_array();
+                    assert!(lanes.iter().all(|l| l.to_bits() == want), "{x}^{p} in lanes");
+                    assert!(x >= pow_uniform.underflow || want == 0, "{x}^{p} is skipped but not 0");
+                }
             }
         }
         let mixed = f32x8::from([0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.9, 1.0]);
