@@ -26,9 +26,9 @@ use crate::state::DepthMode;
 pub(super) const MIN_SAMPLES: usize = 2 * LANES;
 
 /// [`super::resolve_lanes`] for `N ≥ 4` samples (a lane group or more per pixel; used from
-/// [`MIN_SAMPLES`]), visiting in each row only the pixels of its [`RowSpans`]: the lanes of a row's span start from the
-/// box's first pixel's values plus the span's start through the edges' slopes, the same
-/// integers as the steps to it.
+/// [`MIN_SAMPLES`]), visiting in each row only the pixels of its [`RowSpans`]: the lanes of
+/// a row's span start from the box's first pixel's values plus the span's start through the
+/// edges' slopes, the same integers as the steps to it.
 #[inline(never)]
 pub(super) fn resolve_spans<const N: usize, const Z_BUFFER: bool, const CLAMP: bool>(
     (tri, rect, id, depth_mode): LaneArgs<'_>,
@@ -39,6 +39,7 @@ pub(super) fn resolve_spans<const N: usize, const Z_BUFFER: bool, const CLAMP: b
     let edges = tri.edges();
     let (_, lane_edge) = lane_constants::<N>(&edges);
     let pixel_step = edges.map(|e| (e.dx * SUBPIXEL_ONE) as i32);
+    let group_step = pixel_step.map(i32x4::splat);
     let row_step = edges.map(|e| i32x4::splat((e.dy * SUBPIXEL_ONE) as i32));
     let depth = LaneDepth::of(tri);
     let (cx, cy) = (pixel_centre(i64::from(rect.x0)), pixel_centre(i64::from(rect.y0)));
@@ -60,7 +61,7 @@ pub(super) fn resolve_spans<const N: usize, const Z_BUFFER: bool, const CLAMP: b
         for (k, group) in depths.iter_mut().zip(ids).enumerate() {
             let e = &mut lanes[k % groups_per_pixel];
             resolve_group::<CLAMP>(e, e[0] | e[1] | e[2], depth, group, (id, depth_mode));
-            *e = [0, 1, 2].map(|i| e[i] + i32x4::splat(pixel_step[i]));
+            *e = [0, 1, 2].map(|i| e[i] + group_step[i]);
         }
         for lane in &mut row_lanes[..groups_per_pixel] {
             *lane = [0, 1, 2].map(|i| lane[i] + row_step[i]);

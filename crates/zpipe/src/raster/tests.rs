@@ -2,6 +2,7 @@ use glam::Vec4;
 
 use super::*;
 use crate::framebuffer::{Framebuffer, MIN_TRIANGLE_ID, NO_TRIANGLE};
+use crate::raster_ref;
 use crate::samples::Viewport;
 use crate::setup::{SetUp, setup_polygon};
 use crate::shader::ClipVertex;
@@ -190,8 +191,8 @@ fn span_test_triangles(target: &Framebuffer, count: u32) -> Vec<TriangleSetup> {
     (0..count).filter_map(|i| window_triangle_at(target, corners(i, &mut grid), [0.0; 3])).collect()
 }
 
-/// Each row's span holds every column with a sample inside the triangle (found here sample
-/// by sample in `i64`), and is seldom wider: over all rows, less than half a column more at
+/// Each row's span holds every column with a sample inside the triangle (found by the
+/// oracle, [`crate::raster_ref::sample_coverage`]), and is seldom wider: over all rows, less than half a column more at
 /// the two ends together on average (measured: 0.13–0.18).
 #[test]
 fn row_spans_hold_every_covered_column_and_little_more() {
@@ -206,13 +207,7 @@ fn row_spans_hold_every_covered_column_and_little_more() {
             let mut spans = spans::RowSpans::new(&edges, first, pattern.offsets(), rect.x1 - rect.x0);
             for y in rect.y0..rect.y1 {
                 let (start, end) = spans.next_row();
-                let covered = |x: u32| {
-                    pattern.offsets().any(|[ox, oy]| {
-                        let at =
-                            [pixel_centre(i64::from(x)) + i64::from(ox), pixel_centre(i64::from(y)) + i64::from(oy)];
-                        edges.iter().all(|e| e.covers(e.at(at[0], at[1])))
-                    })
-                };
+                let covered = |x: u32| pattern.offsets().any(|o| raster_ref::sample_coverage(tri, x, y, o).is_some());
                 let columns: Vec<usize> =
                     (rect.x0..rect.x1).filter(|&x| covered(x)).map(|x| (x - rect.x0) as usize).collect();
                 if let (Some(&lo), Some(&hi)) = (columns.first(), columns.last()) {
