@@ -56,6 +56,7 @@ impl Report<'_> {
                 "triangles": self.triangles,
                 "frames": self.args.frames,
                 "threads": self.threads,
+                "lanes": zpipe::shading::real::dispatched_lanes(),
                 "median_ms": frame.median,
                 "min_ms": frame.min,
                 "max_ms": frame.max,

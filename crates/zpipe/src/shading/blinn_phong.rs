@@ -60,7 +60,7 @@ impl Light {
     pub const GAMES101: [Self; 2] = [Self::Point(PointLight::GAMES101[0]), Self::Point(PointLight::GAMES101[1])];
 
     /// The unit vector from `p` towards the light and the intensity that arrives at `p`.
-    #[inline]
+    #[inline(always)]
     fn arriving<R: Real>(&self, p: V3<R>) -> (V3<R>, V3<R>) {
         match self {
             Self::Point(light) => {
@@ -114,6 +114,7 @@ pub struct BlinnPhong {
 }
 
 impl Surface for BlinnPhong {
+    #[inline(always)]
     fn shade<R: Real>(&self, p: V3<R>, n: V3<R>) -> V3<R> {
         self.shade_with_kd(p, n, V3::splat(self.material.kd))
     }
@@ -121,7 +122,9 @@ impl Surface for BlinnPhong {
 
 impl BlinnPhong {
     /// [`Surface::shade`] with the diffuse reflectance `kd` instead of the material's (a
-    /// texture's colour, for example).
+    /// texture's colour, for example). Always inlined, so that it is compiled for the lanes'
+    /// target features (see [`super::real::dispatch`]).
+    #[inline(always)]
     pub fn shade_with_kd<R: Real>(&self, p: V3<R>, n: V3<R>, kd: V3<R>) -> V3<R> {
         let m = &self.material;
         let ambient = V3::splat(m.ka * self.ambient);

@@ -10,6 +10,7 @@ use super::real::{Real, V3};
 pub struct NormalColor;
 
 impl Surface for NormalColor {
+    #[inline(always)]
     fn shade<R: Real>(&self, _: V3<R>, n: V3<R>) -> V3<R> {
         (n + V3::splat(Vec3::ONE)).scale(R::splat(0.5))
     }
@@ -26,6 +27,7 @@ pub struct DepthGrey {
 }
 
 impl Surface for DepthGrey {
+    #[inline(always)]
     fn shade<R: Real>(&self, p: V3<R>, _: V3<R>) -> V3<R> {
         let distance = R::splat(0.0) - p.z;
         let grey = ((R::splat(self.far) - distance) / R::splat(self.far - self.near)).clamp(0.0, 1.0);
@@ -41,6 +43,7 @@ pub struct Unlit {
 }
 
 impl Surface for Unlit {
+    #[inline(always)]
     fn shade<R: Real>(&self, _: V3<R>, _: V3<R>) -> V3<R> {
         V3::splat(self.color)
     }

@@ -21,7 +21,6 @@ mod textured;
 mod wireframe;
 
 use glam::{Mat3, Mat4, Vec3};
-use wide::f32x8;
 
 pub use blinn_phong::{BlinnPhong, DirectionalLight, Light, Material, PointLight};
 pub use debug::{DepthGrey, NormalColor, Unlit};
@@ -32,7 +31,7 @@ pub use maps::{
 pub use textured::{Textured, TexturedPoint, TexturedSurface};
 pub use wireframe::{EDGE_WIDTH, WireVertex, Wireframe, wire_vertex_buffer};
 
-use self::real::{LANES, Real, V3};
+use self::real::{LANES, LaneKernel, Lanes, Real, V3};
 use crate::mesh::{FlatVertex, Vertex};
 use crate::shader::{ClipVertex, Flat, Fragment, Shader, Varyings};
 
@@ -131,12 +130,30 @@ impl<S: Surface> Shader for PerPixel<S> {
         Some(self.surface.shade(V3::from(p.position), normal).saturate().into())
     }
 
-    /// Eight pixels at a time; the same bits as [`PerPixel::fragment`] per pixel.
+    /// Eight pixels at a time, in the best [`Lanes`] the CPU has; the same bits as
+    /// [`PerPixel::fragment`] per pixel.
     fn fragments(&self, fragments: &[Fragment<SurfacePoint>], colors: &mut [Vec3]) {
-        let shade = |p, n: V3<f32x8>| self.surface.shade(p, n.normalize()).saturate();
-        let ((full, rest), (out, rest_out)) = (fragments.as_chunks::<LANES>(), colors.as_chunks_mut::<LANES>());
+        real::dispatch(PixelBatch { surface: &self.surface, fragments, colors });
+    }
+}
+
+/// [`PerPixel::fragments`] in some lanes.
+struct PixelBatch<'a, S> {
+    surface: &'a S,
+    fragments: &'a [Fragment<SurfacePoint>],
+    colors: &'a mut [Vec3],
+}
+
+impl<S: Surface> LaneKernel for PixelBatch<'_, S> {
+    type Output = ();
+
+    #[inline(always)]
+    fn run<L: Lanes>(self) {
+        let shade = |p, n| shade_pixels::<L, S>(self.surface, p, n);
+        let ((full, rest), (out, rest_out)) =
+            (self.fragments.as_chunks::<LANES>(), self.colors.as_chunks_mut::<LANES>());
         for (batch, out) in full.iter().zip(out) {
-            let (p, n) = V3::gather_pairs(batch, |f| {
+            let (p, n) = V3::<L>::gather_pairs(batch, |f| {
                 let (p, n) = (f.varyings.position, f.varyings.normal);
                 [p.x, p.y, p.z, n.x, n.y, n.z]
             });
@@ -146,6 +163,13 @@ impl<S: Surface> Shader for PerPixel<S> {
             shade(V3::gather(rest, |f| f.varyings.position), V3::gather(rest, |f| f.varyings.normal)).scatter(rest_out);
         }
     }
+}
+
+/// The colours of `surface` at the points `p` with normals `n` (not unit length), clamped.
+/// A function rather than a closure, so that it can be always inlined.
+#[inline(always)]
+fn shade_pixels<L: Lanes, S: Surface>(surface: &S, p: V3<L>, n: V3<L>) -> V3<L> {
+    surface.shade(p, n.normalize()).saturate()
 }
 
 /// Gouraud shading: the surface evaluated per vertex, the colour interpolated.

@@ -7,12 +7,14 @@
 //! includes [`pow`]: the C library's `powf` is neither vectorised nor cheap, and its slow path
 //! for results that underflow (most of a specular lobe) costs more than the whole shader.
 
+mod lanes;
 mod v3;
 
 use std::ops::{Add, Mul, Sub};
 
 use wide::{f32x8, i32x8};
 
+pub use lanes::{LaneKernel, Lanes, dispatch, dispatched_lanes};
 pub use v3::V3;
 
 /// Lanes processed at once by the SIMD shaders.
@@ -36,21 +38,21 @@ pub trait Real:
     fn all_lt(self, bound: f32) -> bool;
 
     /// The larger of two values (`other` when either is NaN).
-    #[inline]
+    #[inline(always)]
     #[must_use]
     fn max(self, other: Self) -> Self {
         other.select_lt(self, self, other)
     }
 
     /// The smaller of two values (`other` when either is NaN).
-    #[inline]
+    #[inline(always)]
     #[must_use]
     fn min(self, other: Self) -> Self {
         self.select_lt(other, self, other)
     }
 
     /// Clamped to [`lo`, `hi`].
-    #[inline]
+    #[inline(always)]
     #[must_use]
     fn clamp(self, lo: f32, hi: f32) -> Self {
         self.max(Self::splat(lo)).min(Self::splat(hi))
@@ -145,7 +147,7 @@ const MIN_NORMAL: f32 = f32::MIN_POSITIVE;
 
 /// `log2(m)` for `m` in [√½, √2), from `atanh`: with `t = (m − 1)/(m + 1)`, `|t| ≤ 0.172`,
 /// `log2 m = (2/ln 2)(t + t³/3 + t⁵/5 + t⁷/7 + t⁹/9)`, good to about 1e-9.
-#[inline]
+#[inline(always)]
 fn log2_near_one<R: Real>(m: R) -> R {
     let one = R::splat(1.0);
     let t = (m - one) / (m + one);
@@ -158,7 +160,7 @@ fn log2_near_one<R: Real>(m: R) -> R {
 }
 
 /// `log2(x)` for positive normal `x`.
-#[inline]
+#[inline(always)]
 pub fn log2<R: Real>(x: R) -> R {
     let (m, e) = x.mantissa_exponent();
     // Move the mantissa into [√½, √2) so that the series converges fast on both sides of 1.
@@ -168,7 +170,7 @@ pub fn log2<R: Real>(x: R) -> R {
 }
 
 /// `2^f` for `f` in [−½, ½], Taylor to degree 7 (error below 3e-10).
-#[inline]
+#[inline(always)]
 fn exp2_near_zero<R: Real>(f: R) -> R {
     let x = f * R::splat(std::f32::consts::LN_2);
     let mut sum = R::splat(1.0 / 5040.0);
@@ -179,7 +181,7 @@ fn exp2_near_zero<R: Real>(f: R) -> R {
 }
 
 /// `2^y`; 0 below the normal range, `2^127` at most.
-#[inline]
+#[inline(always)]
 pub fn exp2<R: Real>(y: R) -> R {
     let y = y.clamp(-(EXPONENT_BIAS as f32), EXPONENT_BIAS as f32);
     let whole = (y + R::splat(ROUND_MAGIC)) - R::splat(ROUND_MAGIC);
@@ -189,7 +191,7 @@ pub fn exp2<R: Real>(y: R) -> R {
 
 /// `x^p` for `x ≥ 0` and `p > 0`: `2^(p · log2 x)`, 0 where `x` or the result is below the
 /// normal range.
-#[inline]
+#[inline(always)]
 pub fn pow<R: Real>(x: R, p: R) -> R {
     let safe = x.max(R::splat(MIN_NORMAL));
     let value = exp2(p * log2(safe));
@@ -220,7 +222,7 @@ impl PowUniform {
     }
 
     /// `x^p`, for `x ≥ 0`.
-    #[inline]
+    #[inline(always)]
     pub fn of<R: Real>(self, x: R) -> R {
         if x.all_lt(self.underflow) { R::splat(0.0) } else { pow(x, R::splat(self.p)) }
     }

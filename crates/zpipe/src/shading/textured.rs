@@ -2,15 +2,14 @@
 //! coordinate, its screen-space derivatives (for the mip level) and the tangent frame.
 //!
 //! Texture fetches are scalar (a gather, which eight SIMD lanes cannot do faster than eight
-//! scalar loads); the lighting after them runs eight pixels at a time ([`lit_many`]).
+//! scalar loads); the lighting after them runs eight pixels at a time ([`lit_many`]), in
+//! the best [`Lanes`] the CPU has.
 
-use glam::{Mat3, Vec2, Vec3, Vec4};
-use wide::f32x8;
-
-use super::real::{LANES, V3};
+use super::real::{self, LANES, LaneKernel, Lanes, V3};
 use super::{BlinnPhong, Spaces, clamp01};
 use crate::mesh::TexturedVertex;
 use crate::shader::{ClipVertex, Fragment, Shader, Varyings};
+use glam::{Mat3, Vec2, Vec3, Vec4};
 
 /// A point of a texture-mapped surface in shading space: the varyings of [`Textured`].
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -98,8 +97,24 @@ pub(super) fn lit_many(
         for (i, p) in batch.iter().enumerate() {
             (positions[i], normals[i], kds[i]) = inputs(p);
         }
-        let gather = |v: &[Vec3]| V3::<f32x8>::gather(v, |&v| v);
-        lighting.shade_with_kd(gather(&positions), gather(&normals), gather(&kds)).scatter(out);
+        real::dispatch(LitBatch { lighting, inputs: [&positions, &normals, &kds], out });
+    }
+}
+
+/// One batch of [`lit_many`] in some lanes: the positions, normals and kds in, colours out.
+struct LitBatch<'a> {
+    lighting: &'a BlinnPhong,
+    inputs: [&'a [Vec3; LANES]; 3],
+    out: &'a mut [Vec3],
+}
+
+impl LaneKernel for LitBatch<'_> {
+    type Output = ();
+
+    #[inline(always)]
+    fn run<L: Lanes>(self) {
+        let [p, n, kd] = self.inputs.map(|v| V3::<L>::gather(v, |&v| v));
+        self.lighting.shade_with_kd(p, n, kd).scatter(self.out);
     }
 }
 

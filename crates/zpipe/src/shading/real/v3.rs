@@ -1,11 +1,8 @@
-//! Three-vectors of [`Real`]s, and the moves of eight of them in and out of lanes.
+//! Three-vectors of [`Real`]s, and the moves of eight of them in and out of [`Lanes`].
 
 use std::ops::{Add, Mul, Sub};
 
-use wide::bytemuck::cast;
-use wide::{f32x4, f32x8};
-
-use super::{LANES, Real};
+use super::{LANES, Lanes, Real};
 
 /// A 3-vector of [`Real`]s: one point or direction, or eight of them.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -20,35 +17,35 @@ pub struct V3<R> {
 
 impl<R: Real> V3<R> {
     /// `v` in every lane.
-    #[inline]
+    #[inline(always)]
     #[must_use]
     pub fn splat(v: glam::Vec3) -> Self {
         Self { x: R::splat(v.x), y: R::splat(v.y), z: R::splat(v.z) }
     }
 
     /// The dot product.
-    #[inline]
+    #[inline(always)]
     #[must_use]
     pub fn dot(self, o: Self) -> R {
         self.x * o.x + self.y * o.y + self.z * o.z
     }
 
     /// Scaled to unit length, as `glam`'s `normalize` (times the reciprocal of the length).
-    #[inline]
+    #[inline(always)]
     #[must_use]
     pub fn normalize(self) -> Self {
         self.scale(R::splat(1.0) / self.dot(self).sqrt())
     }
 
     /// Every component times `s`.
-    #[inline]
+    #[inline(always)]
     #[must_use]
     pub fn scale(self, s: R) -> Self {
         Self { x: self.x * s, y: self.y * s, z: self.z * s }
     }
 
     /// Every component clamped to [0, 1].
-    #[inline]
+    #[inline(always)]
     #[must_use]
     pub fn saturate(self) -> Self {
         Self { x: self.x.clamp(0.0, 1.0), y: self.y.clamp(0.0, 1.0), z: self.z.clamp(0.0, 1.0) }
@@ -57,7 +54,7 @@ impl<R: Real> V3<R> {
 
 impl<R: Real> Add for V3<R> {
     type Output = Self;
-    #[inline]
+    #[inline(always)]
     fn add(self, o: Self) -> Self {
         Self { x: self.x + o.x, y: self.y + o.y, z: self.z + o.z }
     }
@@ -65,7 +62,7 @@ impl<R: Real> Add for V3<R> {
 
 impl<R: Real> Sub for V3<R> {
     type Output = Self;
-    #[inline]
+    #[inline(always)]
     fn sub(self, o: Self) -> Self {
         Self { x: self.x - o.x, y: self.y - o.y, z: self.z - o.z }
     }
@@ -74,7 +71,7 @@ impl<R: Real> Sub for V3<R> {
 /// Component-wise product (colour times colour), as `glam`'s `Vec3 * Vec3`.
 impl<R: Real> Mul for V3<R> {
     type Output = Self;
-    #[inline]
+    #[inline(always)]
     fn mul(self, o: Self) -> Self {
         Self { x: self.x * o.x, y: self.y * o.y, z: self.z * o.z }
     }
@@ -92,10 +89,10 @@ impl From<V3<f32>> for glam::Vec3 {
     }
 }
 
-impl V3<f32x8> {
+impl<L: Lanes> V3<L> {
     /// The vectors `f(item)` of up to eight items into one of eight lanes (missing ones are
     /// zero), read straight from the items.
-    #[inline]
+    #[inline(always)]
     #[must_use]
     pub fn gather<T>(items: &[T], f: impl Fn(&T) -> glam::Vec3) -> Self {
         let mut lanes = [[0.0; LANES]; 3];
@@ -103,31 +100,20 @@ impl V3<f32x8> {
             let v = f(item);
             (lanes[0][i], lanes[1][i], lanes[2][i]) = (v.x, v.y, v.z);
         }
-        let [x, y, z] = lanes.map(f32x8::from);
+        let [x, y, z] = lanes.map(L::from_array);
         Self { x, y, z }
     }
 
     /// Two vectors of each of a full batch of items, `f(item)` = the six floats of both, into
-    /// eight lanes each: read as two rows of four (the first four floats and the last four)
-    /// and transposed four lanes at a time, with no test per lane.
-    #[inline]
+    /// eight lanes each.
+    #[inline(always)]
     #[must_use]
     pub fn gather_pairs<T>(items: &[T; LANES], f: impl Fn(&T) -> [f32; 6]) -> (Self, Self) {
-        let rows = items.each_ref().map(f);
-        let half = |h: usize, from: usize| {
-            f32x4::transpose(std::array::from_fn(|i| f32x4::from(std::array::from_fn(|k| rows[4 * h + i][from + k]))))
-        };
-        let ([a0, a1, a2, _], [b0, b1, b2, _]) = (half(0, 0), half(1, 0));
-        let ([_, c0, c1, c2], [_, d0, d1, d2]) = (half(0, 2), half(1, 2));
-        let join = |lo, hi| cast::<[f32x4; 2], f32x8>([lo, hi]);
-        (
-            Self { x: join(a0, b0), y: join(a1, b1), z: join(a2, b2) },
-            Self { x: join(c0, d0), y: join(c1, d1), z: join(c2, d2) },
-        )
+        L::gather_pairs(items, f)
     }
 
     /// The first `out.len()` lanes (at most eight) as vectors.
-    #[inline]
+    #[inline(always)]
     pub fn scatter(&self, out: &mut [glam::Vec3]) {
         let (x, y, z) = (self.x.to_array(), self.y.to_array(), self.z.to_array());
         for (i, c) in out.iter_mut().take(LANES).enumerate() {
@@ -135,13 +121,9 @@ impl V3<f32x8> {
         }
     }
 
-    /// [`V3::scatter`] of all eight lanes, transposed four at a time.
-    #[inline]
+    /// [`V3::scatter`] of all eight lanes.
+    #[inline(always)]
     pub fn scatter_lanes(&self, out: &mut [glam::Vec3; LANES]) {
-        let [x, y, z] = [self.x, self.y, self.z].map(cast::<f32x8, [f32x4; 2]>);
-        for (h, out) in out.chunks_exact_mut(4).enumerate() {
-            let rows = f32x4::transpose([x[h], y[h], z[h], f32x4::ZERO]);
-            out.iter_mut().zip(rows).for_each(|(o, r)| *o = glam::Vec3::from_slice(&r.to_array()[..3]));
-        }
+        L::scatter_lanes(self, out);
     }
 }

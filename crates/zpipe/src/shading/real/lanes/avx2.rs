@@ -1,0 +1,152 @@
+//! Eight lanes in one AVX2 register, for CPUs that have it.
+//!
+//! [`Avx2Lanes`] is private to this module and made only inside [`with_avx2`], which runs
+//! only once the CPU is known to have AVX2: that is what makes each intrinsic call sound.
+//! Every operation is the same IEEE operation the SSE2 [`f32x8`] does, so that a lane
+//! has the same bits either way.
+#![allow(unsafe_code)]
+
+use std::arch::x86_64::{
+    __m256, _CMP_LT_OQ, _mm256_add_epi32, _mm256_add_ps, _mm256_and_si256, _mm256_blendv_ps, _mm256_castps_si256,
+    _mm256_castsi256_ps, _mm256_cmp_ps, _mm256_cvtepi32_ps, _mm256_cvttps_epi32, _mm256_div_ps, _mm256_loadu_ps,
+    _mm256_max_ps, _mm256_min_ps, _mm256_movemask_ps, _mm256_mul_ps, _mm256_or_si256, _mm256_set1_epi32,
+    _mm256_set1_ps, _mm256_slli_epi32, _mm256_sqrt_ps, _mm256_srli_epi32, _mm256_storeu_ps, _mm256_sub_epi32,
+    _mm256_sub_ps,
+};
+use std::ops::{Add, Div, Mul, Sub};
+
+use glam::Vec3;
+use wide::f32x8;
+
+use super::{LaneKernel, Lanes};
+use crate::shading::real::{EXPONENT_BIAS, LANES, MANTISSA_BITS, MANTISSA_MASK, ONE_BITS, Real, V3};
+
+/// Runs `kernel` in [`Avx2Lanes`] compiled for AVX2 if the CPU has it (a load of a flag
+/// set at the first call), else in [`f32x8`].
+#[inline(always)]
+pub(super) fn dispatch<K: LaneKernel>(kernel: K) -> K::Output {
+    if std::arch::is_x86_feature_detected!("avx2") {
+        // SAFETY: the CPU has AVX2, the only target feature `with_avx2` enables.
+        unsafe { with_avx2(kernel) }
+    } else {
+        kernel.run::<f32x8>()
+    }
+}
+
+/// Whether [`dispatch`] runs kernels in AVX2 lanes.
+pub(super) fn available() -> bool {
+    std::arch::is_x86_feature_detected!("avx2")
+}
+
+/// The only place an [`Avx2Lanes`] comes to exist: the kernel's lane values are made and
+/// used inside it (its code is inlined here, `#[inline(always)]` throughout).
+#[target_feature(enable = "avx2")]
+fn with_avx2<K: LaneKernel>(kernel: K) -> K::Output {
+    kernel.run::<Avx2Lanes>()
+}
+
+/// Eight `f32` lanes in a 256-bit register.
+#[derive(Clone, Copy)]
+struct Avx2Lanes(__m256);
+
+/// Runs an AVX2 intrinsic.
+macro_rules! avx2 {
+    ($e:expr) => {
+        // SAFETY: an `Avx2Lanes` exists only within `with_avx2` (the type is private to
+        // this module, and nothing here returns one out of it), on a CPU with AVX2.
+        unsafe { $e }
+    };
+}
+
+macro_rules! binary {
+    ($trait:ident, $method:ident, $intrinsic:ident) => {
+        impl $trait for Avx2Lanes {
+            type Output = Self;
+            #[inline(always)]
+            fn $method(self, o: Self) -> Self {
+                Self(avx2!($intrinsic(self.0, o.0)))
+            }
+        }
+    };
+}
+
+binary!(Add, add, _mm256_add_ps);
+binary!(Sub, sub, _mm256_sub_ps);
+binary!(Mul, mul, _mm256_mul_ps);
+binary!(Div, div, _mm256_div_ps);
+
+impl Real for Avx2Lanes {
+    #[inline(always)]
+    fn splat(x: f32) -> Self {
+        Self(avx2!(_mm256_set1_ps(x)))
+    }
+    #[inline(always)]
+    fn sqrt(self) -> Self {
+        Self(avx2!(_mm256_sqrt_ps(self.0)))
+    }
+    #[inline(always)]
+    fn select_lt(self, other: Self, then: Self, otherwise: Self) -> Self {
+        let lt = avx2!(_mm256_cmp_ps::<_CMP_LT_OQ>(self.0, other.0));
+        Self(avx2!(_mm256_blendv_ps(otherwise.0, then.0, lt)))
+    }
+    #[inline(always)]
+    fn mantissa_exponent(self) -> (Self, Self) {
+        let bits = avx2!(_mm256_castps_si256(self.0));
+        let field =
+            avx2!(_mm256_and_si256(_mm256_srli_epi32::<{ MANTISSA_BITS as i32 }>(bits), _mm256_set1_epi32(0xff)));
+        let exponent = avx2!(_mm256_cvtepi32_ps(_mm256_sub_epi32(field, _mm256_set1_epi32(EXPONENT_BIAS))));
+        let mantissa = avx2!(_mm256_or_si256(
+            _mm256_and_si256(bits, _mm256_set1_epi32(MANTISSA_MASK as i32)),
+            _mm256_set1_epi32(ONE_BITS as i32)
+        ));
+        (Self(avx2!(_mm256_castsi256_ps(mantissa))), Self(exponent))
+    }
+    #[inline(always)]
+    fn exp2_integer(e: Self) -> Self {
+        let biased = avx2!(_mm256_add_epi32(_mm256_cvttps_epi32(e.0), _mm256_set1_epi32(EXPONENT_BIAS)));
+        Self(avx2!(_mm256_castsi256_ps(_mm256_slli_epi32::<{ MANTISSA_BITS as i32 }>(biased))))
+    }
+    #[inline(always)]
+    fn all_lt(self, bound: f32) -> bool {
+        avx2!(_mm256_movemask_ps(_mm256_cmp_ps::<_CMP_LT_OQ>(self.0, _mm256_set1_ps(bound)))) == ALL_LANES
+    }
+    /// `maxps`: the second operand where either is NaN or both are zero, as `Real::max`.
+    #[inline(always)]
+    fn max(self, other: Self) -> Self {
+        Self(avx2!(_mm256_max_ps(self.0, other.0)))
+    }
+    /// `minps`, likewise.
+    #[inline(always)]
+    fn min(self, other: Self) -> Self {
+        Self(avx2!(_mm256_min_ps(self.0, other.0)))
+    }
+}
+
+/// The movemask of eight true lanes.
+const ALL_LANES: i32 = (1 << LANES) - 1;
+
+impl Lanes for Avx2Lanes {
+    #[inline(always)]
+    fn from_array(values: [f32; LANES]) -> Self {
+        Self(avx2!(_mm256_loadu_ps(values.as_ptr())))
+    }
+    #[inline(always)]
+    fn to_array(self) -> [f32; LANES] {
+        let mut values = [0.0; LANES];
+        avx2!(_mm256_storeu_ps(values.as_mut_ptr(), self.0));
+        values
+    }
+    #[inline(always)]
+    fn gather_pairs<T>(items: &[T; LANES], f: impl Fn(&T) -> [f32; 6]) -> (V3<Self>, V3<Self>) {
+        let rows = items.each_ref().map(f);
+        let lane = |k: usize| Self::from_array(std::array::from_fn(|i| rows[i][k]));
+        (V3 { x: lane(0), y: lane(1), z: lane(2) }, V3 { x: lane(3), y: lane(4), z: lane(5) })
+    }
+    #[inline(always)]
+    fn scatter_lanes(v: &V3<Self>, out: &mut [Vec3; LANES]) {
+        let (x, y, z) = (v.x.to_array(), v.y.to_array(), v.z.to_array());
+        for (i, o) in out.iter_mut().enumerate() {
+            *o = Vec3::new(x[i], y[i], z[i]);
+        }
+    }
+}
