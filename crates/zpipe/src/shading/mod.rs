@@ -149,7 +149,6 @@ impl<S: Surface> LaneKernel for PixelBatch<'_, S> {
 
     #[inline(always)]
     fn run<L: Lanes>(self) {
-        let shade = |p, n| shade_pixels::<L, S>(self.surface, p, n);
         let ((full, rest), (out, rest_out)) =
             (self.fragments.as_chunks::<LANES>(), self.colors.as_chunks_mut::<LANES>());
         for (batch, out) in full.iter().zip(out) {
@@ -157,16 +156,18 @@ impl<S: Surface> LaneKernel for PixelBatch<'_, S> {
                 let (p, n) = (f.varyings.position, f.varyings.normal);
                 [p.x, p.y, p.z, n.x, n.y, n.z]
             });
-            shade(p, n).scatter_lanes(out);
+            shade_pixels(self.surface, p, n).scatter_lanes(out);
         }
         if !rest.is_empty() {
-            shade(V3::gather(rest, |f| f.varyings.position), V3::gather(rest, |f| f.varyings.normal)).scatter(rest_out);
+            let (p, n) = (V3::<L>::gather(rest, |f| f.varyings.position), V3::gather(rest, |f| f.varyings.normal));
+            shade_pixels(self.surface, p, n).scatter(rest_out);
         }
     }
 }
 
 /// The colours of `surface` at the points `p` with normals `n` (not unit length), clamped.
-/// A function rather than a closure, so that it can be always inlined.
+/// A function rather than a closure, so that it is always inlined (a closure called twice
+/// was not, and so was compiled for SSE2).
 #[inline(always)]
 fn shade_pixels<L: Lanes, S: Surface>(surface: &S, p: V3<L>, n: V3<L>) -> V3<L> {
     surface.shade(p, n.normalize()).saturate()

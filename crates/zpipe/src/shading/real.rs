@@ -1,7 +1,8 @@
 //! Numbers that are one value or eight at once.
 //!
 //! A shading function is written once, generic over [`Real`], and runs on one `f32` (per
-//! vertex, per triangle) or on an `f32x8` of eight pixels at a time. Both use the same
+//! vertex, per triangle) or on eight pixels at a time in [`Lanes`] (`wide::f32x8`, or AVX2
+//! registers where the CPU has them: [`dispatch`]). All use the same
 //! operations in the same order, each exactly rounded (IEEE add, multiply, divide, square
 //! root, compare), so a lane of the SIMD result has the same bits as the scalar result. That
 //! includes [`pow`]: the C library's `powf` is neither vectorised nor cheap, and its slow path

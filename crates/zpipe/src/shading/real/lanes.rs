@@ -21,9 +21,17 @@ pub trait Lanes: Real {
     /// The lanes as an array.
     fn to_array(self) -> [f32; LANES];
     /// Two vectors of each of a full batch of items, `f(item)` = the six floats of both.
-    fn gather_pairs<T>(items: &[T; LANES], f: impl Fn(&T) -> [f32; 6]) -> (V3<Self>, V3<Self>);
+    #[inline(always)]
+    fn gather_pairs<T>(items: &[T; LANES], f: impl Fn(&T) -> [f32; 6]) -> (V3<Self>, V3<Self>) {
+        let rows = items.each_ref().map(f);
+        let lane = |k: usize| Self::from_array(std::array::from_fn(|i| rows[i][k]));
+        (V3 { x: lane(0), y: lane(1), z: lane(2) }, V3 { x: lane(3), y: lane(4), z: lane(5) })
+    }
     /// All the lanes of `v` as vectors.
-    fn scatter_lanes(v: &V3<Self>, out: &mut [Vec3; LANES]);
+    #[inline(always)]
+    fn scatter_lanes(v: &V3<Self>, out: &mut [Vec3; LANES]) {
+        v.scatter(out);
+    }
 }
 
 impl Lanes for f32x8 {

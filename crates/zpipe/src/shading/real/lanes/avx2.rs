@@ -8,24 +8,23 @@
 
 use std::arch::x86_64::{
     __m256, _CMP_LT_OQ, _mm256_add_epi32, _mm256_add_ps, _mm256_and_si256, _mm256_blendv_ps, _mm256_castps_si256,
-    _mm256_castsi256_ps, _mm256_cmp_ps, _mm256_cvtepi32_ps, _mm256_cvttps_epi32, _mm256_div_ps, _mm256_loadu_ps,
-    _mm256_max_ps, _mm256_min_ps, _mm256_movemask_ps, _mm256_mul_ps, _mm256_or_si256, _mm256_set1_epi32,
-    _mm256_set1_ps, _mm256_slli_epi32, _mm256_sqrt_ps, _mm256_srli_epi32, _mm256_storeu_ps, _mm256_sub_epi32,
-    _mm256_sub_ps,
+    _mm256_castsi256_ps, _mm256_cmp_ps, _mm256_cvtepi32_ps, _mm256_cvttps_epi32, _mm256_div_ps, _mm256_max_ps,
+    _mm256_min_ps, _mm256_movemask_ps, _mm256_mul_ps, _mm256_or_si256, _mm256_set1_epi32, _mm256_set1_ps,
+    _mm256_slli_epi32, _mm256_sqrt_ps, _mm256_srli_epi32, _mm256_sub_epi32, _mm256_sub_ps,
 };
 use std::ops::{Add, Div, Mul, Sub};
 
-use glam::Vec3;
+use wide::bytemuck::cast;
 use wide::f32x8;
 
 use super::{LaneKernel, Lanes};
-use crate::shading::real::{EXPONENT_BIAS, LANES, MANTISSA_BITS, MANTISSA_MASK, ONE_BITS, Real, V3};
+use crate::shading::real::{EXPONENT_BIAS, LANES, MANTISSA_BITS, MANTISSA_MASK, ONE_BITS, Real};
 
 /// Runs `kernel` in [`Avx2Lanes`] compiled for AVX2 if the CPU has it (a load of a flag
 /// set at the first call), else in [`f32x8`].
 #[inline(always)]
 pub(super) fn dispatch<K: LaneKernel>(kernel: K) -> K::Output {
-    if std::arch::is_x86_feature_detected!("avx2") {
+    if available() {
         // SAFETY: the CPU has AVX2, the only target feature `with_avx2` enables.
         unsafe { with_avx2(kernel) }
     } else {
@@ -128,25 +127,10 @@ const ALL_LANES: i32 = (1 << LANES) - 1;
 impl Lanes for Avx2Lanes {
     #[inline(always)]
     fn from_array(values: [f32; LANES]) -> Self {
-        Self(avx2!(_mm256_loadu_ps(values.as_ptr())))
+        Self(cast(values))
     }
     #[inline(always)]
     fn to_array(self) -> [f32; LANES] {
-        let mut values = [0.0; LANES];
-        avx2!(_mm256_storeu_ps(values.as_mut_ptr(), self.0));
-        values
-    }
-    #[inline(always)]
-    fn gather_pairs<T>(items: &[T; LANES], f: impl Fn(&T) -> [f32; 6]) -> (V3<Self>, V3<Self>) {
-        let rows = items.each_ref().map(f);
-        let lane = |k: usize| Self::from_array(std::array::from_fn(|i| rows[i][k]));
-        (V3 { x: lane(0), y: lane(1), z: lane(2) }, V3 { x: lane(3), y: lane(4), z: lane(5) })
-    }
-    #[inline(always)]
-    fn scatter_lanes(v: &V3<Self>, out: &mut [Vec3; LANES]) {
-        let (x, y, z) = (v.x.to_array(), v.y.to_array(), v.z.to_array());
-        for (i, o) in out.iter_mut().enumerate() {
-            *o = Vec3::new(x[i], y[i], z[i]);
-        }
+        cast(self.0)
     }
 }
