@@ -24,6 +24,7 @@
 //! bottom border are padded to full size; their padding is never covered, because triangle
 //! bounding boxes are clamped to the image.
 
+use aligned_vec::{AVec, avec};
 use glam::Vec3;
 use rayon::prelude::*;
 
@@ -91,8 +92,10 @@ pub struct Framebuffer {
     tiles_x: u32,
     pattern: SamplePattern,
     color: Vec<Vec3>,
-    depth: Vec<f32>,
-    visibility: Vec<u32>,
+    /// Cache-line aligned, as the visibility: a lane group of samples is 16 or 32 bytes,
+    /// at a multiple of its size from a tile's start, so that none straddles two lines.
+    depth: AVec<f32>,
+    visibility: AVec<u32>,
     /// Per pixel, whether every sample has the first plane's colour (with one sample, one
     /// unused mark per tile).
     uniform: Vec<bool>,
@@ -156,8 +159,8 @@ impl Framebuffer {
             tiles_x,
             pattern,
             color: vec![Clear::BLACK.color; len],
-            depth: vec![Clear::BLACK.depth; len],
-            visibility: vec![NO_TRIANGLE; len],
+            depth: avec![Clear::BLACK.depth; len],
+            visibility: avec![NO_TRIANGLE; len],
             uniform: vec![false; (tiles_x * tiles_y) as usize * marks_per_tile(tile_size, pattern)],
             pending: vec![None; (tiles_x * tiles_y) as usize],
         })

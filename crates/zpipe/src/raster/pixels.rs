@@ -94,9 +94,9 @@ impl SampleLanes {
         }
         let edges = tri.edges();
         let groups = match pattern.count() {
-            4 => lane_constants::<4>(&edges).1,
-            8 => lane_constants::<8>(&edges).1,
-            16 => lane_constants::<16>(&edges).1,
+            4 => lane_constants::<i32x4, LANES, 4>(&edges).1,
+            8 => lane_constants::<i32x4, LANES, 8>(&edges).1,
+            16 => lane_constants::<i32x4, LANES, 16>(&edges).1,
             _ => return None,
         };
         Some(Self { min: edges.map(|e| e.min), groups, count: pattern.count() / LANES })

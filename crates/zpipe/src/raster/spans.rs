@@ -15,38 +15,50 @@
 
 use wide::{f32x4, i32x4};
 
-use super::{LANES, LaneArgs, LaneDepth, lane_constants, resolve_group};
+use super::group::{LaneDepth, resolve_group};
+use super::lanes::EdgeLanes;
+use super::{LANES, LaneArgs, lane_constants, per_edge};
 use crate::fixed::{SUBPIXEL_ONE, pixel_centre};
 use crate::framebuffer::Tile;
 use crate::samples::SamplePattern;
 use crate::setup::Edge;
 use crate::state::DepthMode;
 
-/// The fewest samples per pixel for which [`resolve_spans`] is the lane loop.
+/// The fewest samples per pixel for which [`resolve_spans`] is the lane loop: two groups of
+/// the narrowest lanes a pixel.
 pub(super) const MIN_SAMPLES: usize = 2 * LANES;
 
-/// [`super::resolve_lanes`] for `N ≥ 4` samples (a lane group or more per pixel; used from
-/// [`MIN_SAMPLES`]), visiting in each row only the pixels of its [`RowSpans`]: the lanes of
-/// a row's span start from the box's first pixel's values plus the span's start through the
-/// edges' slopes, the same integers as the steps to it.
-#[inline(never)]
-pub(super) fn resolve_spans<const N: usize, const Z_BUFFER: bool, const CLAMP: bool>(
+/// [`super::resolve_lanes`] for `N ≥ W` samples (a group of `W` lanes `E` or more per pixel;
+/// used from [`MIN_SAMPLES`]), visiting in each row only the pixels of its [`RowSpans`]: the
+/// lanes of a row's span start from the box's first pixel's values plus the span's start
+/// through the edges' slopes, the same integers as the steps to it.
+#[inline(always)]
+pub(super) fn resolve_spans<
+    E: EdgeLanes<W>,
+    const W: usize,
+    const N: usize,
+    const Z_BUFFER: bool,
+    const CLAMP: bool,
+>(
     (tri, rect, id, depth_mode): LaneArgs<'_>,
     tile: &mut Tile<'_>,
 ) {
     let depth_mode = if Z_BUFFER { DepthMode::LESS_WRITE } else { depth_mode };
-    let groups_per_pixel = N / LANES;
+    let groups_per_pixel = N / W;
     let edges = tri.edges();
-    let (_, lane_edge) = lane_constants::<N>(&edges);
+    let (_, lane_edge) = lane_constants::<E, W, N>(&edges);
     let pixel_step = edges.map(|e| (e.dx * SUBPIXEL_ONE) as i32);
-    let group_step = pixel_step.map(i32x4::splat);
-    let row_step = edges.map(|e| i32x4::splat((e.dy * SUBPIXEL_ONE) as i32));
+    let group_step = per_edge(|i| E::splat(pixel_step[i]));
+    let row_step = per_edge(|i| E::splat((edges[i].dy * SUBPIXEL_ONE) as i32));
     let depth = LaneDepth::of(tri);
     let (cx, cy) = (pixel_centre(i64::from(rect.x0)), pixel_centre(i64::from(rect.y0)));
     let first = edges.map(|e| (e.at(cx, cy) - e.min) as i32);
     let pattern = SamplePattern::with_count(N as u32).expect("a pattern for every lane loop's sample count");
     let mut spans = RowSpans::new(&edges, first, pattern.offsets(), rect.x1 - rect.x0);
-    let mut row_lanes = lane_edge.map(|lane| [0, 1, 2].map(|i| i32x4::splat(first[i]) + lane[i]));
+    let mut row_lanes = lane_edge;
+    for lane in &mut row_lanes {
+        *lane = per_edge(|i| E::splat(first[i]) + lane[i]);
+    }
     let mut row_offset = tile.offset(rect.x0, rect.y0) * N;
     // Each row's span is found during the row before: after the mispredicted end of that
     // row's loop, its columns are known.
@@ -54,17 +66,20 @@ pub(super) fn resolve_spans<const N: usize, const Z_BUFFER: bool, const CLAMP: b
     for _ in rect.y0..rect.y1 {
         let (start, end) = span;
         span = spans.next_row();
-        let skipped = pixel_step.map(|step| i32x4::splat(step * start as i32));
-        let mut lanes = row_lanes.map(|lane| [0, 1, 2].map(|i| lane[i] + skipped[i]));
+        let skipped = per_edge(|i| E::splat(pixel_step[i] * start as i32));
+        let mut lanes = row_lanes;
+        for lane in &mut lanes[..groups_per_pixel] {
+            *lane = per_edge(|i| lane[i] + skipped[i]);
+        }
         let row = row_offset + start * N..row_offset + end * N;
         let (depths, ids) = (tile.depth[row.clone()].as_chunks_mut().0, tile.visibility[row].as_chunks_mut().0);
         for (k, group) in depths.iter_mut().zip(ids).enumerate() {
             let e = &mut lanes[k % groups_per_pixel];
-            resolve_group::<CLAMP>(e, e[0] | e[1] | e[2], depth, group, (id, depth_mode));
-            *e = [0, 1, 2].map(|i| e[i] + group_step[i]);
+            resolve_group::<E, W, CLAMP>(e, e[0] | e[1] | e[2], depth, group, (id, depth_mode));
+            *e = per_edge(|i| e[i] + group_step[i]);
         }
         for lane in &mut row_lanes[..groups_per_pixel] {
-            *lane = [0, 1, 2].map(|i| lane[i] + row_step[i]);
+            *lane = per_edge(|i| lane[i] + row_step[i]);
         }
         row_offset += tile.size as usize * N;
     }

@@ -65,12 +65,12 @@ fn the_newest_nearer_triangle_keeps_each_sample() {
     }
 }
 
-/// Border tiles 5 pixels wide: lane groups of four pixels (one sample) or two (two samples)
-/// reach past them, where the triangle goes on. Every pixel of the image right of x = 48 is
+/// Border tiles 5 pixels wide: lane groups of several pixels (four or eight with one sample,
+/// two or four with two, two with four in eight lanes) reach past them, where the triangle goes on. Every pixel of the image right of x = 48 is
 /// covered, and the padding keeps its clear.
 #[test]
 fn lane_groups_past_a_border_tile_leave_its_padding_alone() {
-    for samples in [1, 2] {
+    for samples in [1, 2, 4] {
         let mut target = Framebuffer::multisampled(69, 9, 8, samples).expect("a small framebuffer");
         let (tri, pattern) = (beyond_the_right_edge(&target), target.sample_pattern());
         let tiles: Vec<_> = rayon::iter::ParallelIterator::collect(target.tiles_mut());
@@ -99,12 +99,34 @@ fn lane_groups_past_a_border_tile_leave_its_padding_alone() {
 /// How [`z_buffer`] draws a triangle.
 #[derive(Clone, Copy, PartialEq)]
 enum Path {
-    /// As the z-buffer pass does: lanes, clamped or not as the plane asks.
+    /// As the z-buffer pass does: lanes (the widest the CPU has), clamped or not as the
+    /// plane asks.
     Lanes,
-    /// Lanes without the clamp, whatever the plane.
-    Unclamped,
+    /// The baseline lanes (SSE2's, whatever the CPU), clamped.
+    Baseline,
+    /// Lanes without the clamp, whatever the plane: the widest, or the baseline ones.
+    Unclamped { baseline: bool },
     /// Sample by sample, always clamped.
     Scalar,
+}
+
+/// The lane loop for `tile`'s sample count, in the baseline lanes or the widest the CPU has.
+fn lane_loop<const Z_BUFFER: bool, const CLAMP: bool>(args: LaneArgs<'_>, tile: &mut Tile<'_>, baseline: bool) {
+    fn run<const N: usize, const Z_BUFFER: bool, const CLAMP: bool>(
+        args: LaneArgs<'_>,
+        tile: &mut Tile<'_>,
+        baseline: bool,
+    ) {
+        let lane_loop = LaneLoop::<N, Z_BUFFER, CLAMP> { args, tile };
+        if baseline { lanes::with_baseline(lane_loop) } else { lanes::dispatch(lane_loop) }
+    }
+    match tile.samples {
+        1 => run::<1, Z_BUFFER, CLAMP>(args, tile, baseline),
+        2 => run::<2, Z_BUFFER, CLAMP>(args, tile, baseline),
+        4 => run::<4, Z_BUFFER, CLAMP>(args, tile, baseline),
+        8 => run::<8, Z_BUFFER, CLAMP>(args, tile, baseline),
+        _ => run::<16, Z_BUFFER, CLAMP>(args, tile, baseline),
+    }
 }
 
 /// The depths and ids `tri` leaves in the one tile of `target` over a depth clear of 2 (so
@@ -114,17 +136,12 @@ fn z_buffer(target: &mut Framebuffer, tri: &TriangleSetup, path: Path) -> Vec<(u
     let mut tiles: Vec<_> = rayon::iter::ParallelIterator::collect(target.tiles_mut());
     let tile = &mut tiles[0];
     tile.clear_visibility(Some(2.0));
-    if path == Path::Lanes {
-        resolve_sample_visibility(tri, id, mode, pattern, tile);
-    } else if path == Path::Unclamped {
-        let args = (tri, tri.bbox.intersect(tile.rect).expect("a triangle in the tile"), id, mode);
-        match tile.samples {
-            1 => resolve_lanes::<1, false, true, false>(args, tile),
-            4 => resolve_lanes::<4, false, true, false>(args, tile),
-            _ => resolve_lanes::<16, false, true, false>(args, tile),
-        }
-    } else {
-        resolve_samples_one_by_one(tri, id, mode, pattern, tile);
+    let args = (tri, tri.bbox.intersect(tile.rect).expect("a triangle in the tile"), id, mode);
+    match path {
+        Path::Lanes => resolve_sample_visibility(tri, id, mode, pattern, tile),
+        Path::Baseline => lane_loop::<true, true>(args, tile, true),
+        Path::Unclamped { baseline } => lane_loop::<true, false>(args, tile, baseline),
+        Path::Scalar => resolve_samples_one_by_one(tri, id, mode, pattern, tile),
     }
     tile.depth.iter().map(|d| d.to_bits()).zip(tile.visibility.iter().copied()).collect()
 }
@@ -143,7 +160,7 @@ fn depths_at_the_ends_of_the_range_match_the_scalar_path_clamped_or_not() {
     // The first five are well inside the range; a third of the triangles take only those.
     let window =
         [2.0 * m, 1.0 - 2.0 * m, 0.25, 0.5, 0.75, 0.0, 1.0, m, 1.0 - m, ulp(m, -1), ulp(1.0 - m, 1), -0.25, 1.25];
-    for samples in [1, 4, 16] {
+    for samples in [1, 2, 4, 8, 16] {
         let mut target = Framebuffer::multisampled(24, 24, 32, samples).expect("a small framebuffer");
         let (mut seed, mut counts) = (12345u32, [0; 3]);
         let mut next = |range: f32| {
@@ -158,13 +175,86 @@ fn depths_at_the_ends_of_the_range_match_the_scalar_path_clamped_or_not() {
             let Some(tri) = window_triangle_at(&target, corners, depths.map(|d| 2.0 * d - 1.0)) else { continue };
             let scalar = z_buffer(&mut target, &tri, Path::Scalar);
             assert!(z_buffer(&mut target, &tri, Path::Lanes) == scalar, "{samples} samples, {depths:?}: lanes differ");
-            let clamp_matters = z_buffer(&mut target, &tri, Path::Unclamped) != scalar;
+            let baseline = z_buffer(&mut target, &tri, Path::Baseline);
+            assert!(baseline == scalar, "{samples} samples, {depths:?}: baseline lanes differ");
+            let unclamped = z_buffer(&mut target, &tri, Path::Unclamped { baseline: false });
+            let same = unclamped == z_buffer(&mut target, &tri, Path::Unclamped { baseline: true });
+            assert!(same, "{samples} samples, {depths:?}: unclamped lane widths differ");
+            let clamp_matters = unclamped != scalar;
             let clamped = tri.depth_may_leave_range();
             assert!(clamped || !clamp_matters, "{samples} samples, {depths:?}: the clamp was needed");
             counts[if clamped { 1 + usize::from(clamp_matters) } else { 0 }] += 1;
         }
         // Each kind often enough: clamp-free, clamped without effect, clamped where it matters.
         assert!(counts.iter().all(|&c| c > 20), "{samples} samples: {counts:?}");
+    }
+}
+
+/// The depths and ids of every tile of `target` (its padding too) after `triangles` are
+/// drawn in order with `mode`, each through `draw(tri, id, tile)`.
+fn draw_all(
+    target: &mut Framebuffer,
+    triangles: &[TriangleSetup],
+    draw: impl Fn(&TriangleSetup, u32, &mut Tile<'_>),
+) -> Vec<(u32, u32)> {
+    let mut tiles: Vec<_> = rayon::iter::ParallelIterator::collect(target.tiles_mut());
+    let mut left = Vec::new();
+    for tile in &mut tiles {
+        tile.clear_visibility(Some(0.75));
+        for (k, tri) in triangles.iter().enumerate() {
+            if tri.bbox.intersect(tile.rect).is_some() {
+                draw(tri, MIN_TRIANGLE_ID + k as u32, tile);
+            }
+        }
+        left.extend(tile.depth.iter().map(|d| d.to_bits()).zip(tile.visibility.iter().copied()));
+    }
+    left
+}
+
+/// The lane loops in the widest lanes the CPU has (eight with AVX2, where a group holds two
+/// pixels at 4×, eight at 1×) and in the baseline four leave the sample-by-sample path's
+/// depths and ids, in every depth mode the lanes take and in border tiles five pixels wide
+/// (where groups reach past the tile), for every sample count.
+#[test]
+fn every_lane_width_matches_the_scalar_path_in_every_depth_mode() {
+    let modes = [
+        DepthMode::LESS_WRITE,
+        DepthMode { test: DepthTest::Less, write: false },
+        DepthMode::ALWAYS_WRITE,
+        DepthMode::OFF,
+    ];
+    let mut seed = 4242u32;
+    let mut next = |range: f32| {
+        seed = seed.wrapping_mul(1_664_525).wrapping_add(1_013_904_223);
+        (seed >> 8) as f32 / (1 << 24) as f32 * range
+    };
+    for samples in [1, 2, 4, 8, 16] {
+        let mut target = Framebuffer::multisampled(21, 13, 8, samples).expect("a small framebuffer");
+        let (w, h) = (target.width() as f32, target.height() as f32);
+        let triangles: Vec<_> = (0..60)
+            .filter_map(|_| {
+                let corners = [0; 3].map(|_| (next(w + 8.0) - 4.0, next(h + 8.0) - 4.0));
+                window_triangle_at(&target, corners, [0; 3].map(|_| next(2.4) - 1.2))
+            })
+            .collect();
+        assert!(triangles.len() > 40, "{samples} samples: {} triangles", triangles.len());
+        let pattern = target.sample_pattern();
+        for mode in modes {
+            let scalar = draw_all(&mut target, &triangles, |tri, id, tile| {
+                resolve_samples_one_by_one(tri, id, mode, pattern, tile);
+            });
+            for baseline in [false, true] {
+                let lanes = draw_all(&mut target, &triangles, |tri, id, tile| {
+                    let args = (tri, tri.bbox.intersect(tile.rect).expect("a triangle in the tile"), id, mode);
+                    if mode == DepthMode::LESS_WRITE {
+                        lane_loop::<true, true>(args, tile, baseline);
+                    } else {
+                        lane_loop::<false, true>(args, tile, baseline);
+                    }
+                });
+                assert!(lanes == scalar, "{samples} samples, {mode:?}, baseline lanes {baseline}: differ");
+            }
+        }
     }
 }
 
