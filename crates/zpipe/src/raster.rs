@@ -305,19 +305,14 @@ fn lane_constants<E: EdgeLanes<W>, const W: usize, const N: usize>(edges: &[Edge
     let mut lane_edge = [[E::splat(0); 3]; MAX_GROUPS_PER_PIXEL];
     for (j, lane_edge) in lane_edge.iter_mut().enumerate().take((N / W).max(1)) {
         // The sub-pixel offset of each lane's sample from the first pixel's centre.
-        let at = |k: usize| {
+        let (mut xs, mut ys) = ([0; W], [0; W]);
+        for k in 0..W {
             let (pixel, s) = lane(j, k);
             let [x, y] = pattern.offset(s);
-            (pixel as i32 * SUBPIXEL_ONE as i32 + x, y)
-        };
-        let mut values = [[0; W]; 3];
-        for (values, e) in values.iter_mut().zip(edges) {
-            for (k, value) in values.iter_mut().enumerate() {
-                let (x, y) = at(k);
-                *value = x * e.dx as i32 + y * e.dy as i32;
-            }
+            (xs[k], ys[k]) = (pixel as i32 * SUBPIXEL_ONE as i32 + x, y);
         }
-        *lane_edge = per_edge(|i| E::from_array(values[i]));
+        let (xs, ys) = (E::from_array(xs), E::from_array(ys));
+        *lane_edge = per_edge(|i| xs * E::splat(edges[i].dx as i32) + ys * E::splat(edges[i].dy as i32));
     }
     (lane_x, lane_edge)
 }

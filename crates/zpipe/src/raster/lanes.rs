@@ -16,7 +16,7 @@ use wide::{f32x4, i32x4};
 
 /// `W` edge values (or pixel columns) in `i32` lanes, with wrapping arithmetic.
 pub(super) trait EdgeLanes<const W: usize>:
-    Copy + Add<Output = Self> + Sub<Output = Self> + BitOr<Output = Self>
+    Copy + Add<Output = Self> + Sub<Output = Self> + Mul<Output = Self> + BitOr<Output = Self>
 {
     /// The depth and id lanes of the same samples.
     type Depths: DepthLanes<W>;

@@ -8,8 +8,8 @@
 
 use std::arch::x86_64::{
     __m256, __m256i, _CMP_LT_OQ, _mm256_add_epi32, _mm256_add_ps, _mm256_and_ps, _mm256_blendv_ps, _mm256_castsi256_ps,
-    _mm256_cmp_ps, _mm256_cvtepi32_ps, _mm256_max_ps, _mm256_min_ps, _mm256_mul_ps, _mm256_or_ps, _mm256_or_si256,
-    _mm256_set1_epi32, _mm256_set1_ps, _mm256_srai_epi32, _mm256_sub_epi32, _mm256_xor_ps,
+    _mm256_cmp_ps, _mm256_cvtepi32_ps, _mm256_max_ps, _mm256_min_ps, _mm256_mul_ps, _mm256_mullo_epi32, _mm256_or_ps,
+    _mm256_or_si256, _mm256_set1_epi32, _mm256_set1_ps, _mm256_srai_epi32, _mm256_sub_epi32, _mm256_xor_ps,
 };
 use std::ops::{Add, BitAnd, BitOr, Mul, Not, Sub};
 
@@ -70,6 +70,7 @@ macro_rules! binary {
 
 binary!(Avx2Edges, Add, add, _mm256_add_epi32);
 binary!(Avx2Edges, Sub, sub, _mm256_sub_epi32);
+binary!(Avx2Edges, Mul, mul, _mm256_mullo_epi32);
 binary!(Avx2Edges, BitOr, bitor, _mm256_or_si256);
 binary!(Avx2Depths, Add, add, _mm256_add_ps);
 binary!(Avx2Depths, Mul, mul, _mm256_mul_ps);
