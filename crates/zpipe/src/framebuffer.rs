@@ -92,8 +92,9 @@ pub struct Framebuffer {
     tiles_x: u32,
     pattern: SamplePattern,
     color: Vec<Vec3>,
-    /// Cache-line aligned, as the visibility: a lane group of samples is 16 or 32 bytes,
-    /// at a multiple of its size from a tile's start, so that none straddles two lines.
+    /// Cache-line aligned, as the visibility: a lane group of samples is 16 or 32 bytes at
+    /// a multiple of its size from a tile's start (a tile is at least 8 × 8 samples, a
+    /// multiple of 64 bytes), so that none straddles two lines.
     depth: AVec<f32>,
     visibility: AVec<u32>,
     /// Per pixel, whether every sample has the first plane's colour (with one sample, one

@@ -62,8 +62,9 @@ fn fits_lanes(tri: &TriangleSetup) -> bool {
 /// bench: −40% for 2-pixel triangles).
 const MAX_SCALAR_SIDE: u32 = 2;
 
-/// Samples per lane group in the narrowest lanes, SSE2's ([`lanes::BASELINE_LANES`]).
-const LANES: usize = lanes::BASELINE_LANES;
+/// Samples per lane group in the narrowest lanes, SSE2's: what the lane loop runs in where
+/// the CPU has no wider ones ([`lanes::dispatch`]).
+const LANES: usize = 4;
 
 /// Lane groups per pixel at most: [`MAX_SAMPLES`] samples, [`LANES`] at a time.
 const MAX_GROUPS_PER_PIXEL: usize = MAX_SAMPLES / LANES;
@@ -148,14 +149,12 @@ type LaneArgs<'a> = (&'a TriangleSetup, PixelRect, u32, DepthMode);
 
 /// [`resolve_lanes`] for the tile's sample count, if it has a lane loop; `Z_BUFFER` says the
 /// depth mode is [`DepthMode::LESS_WRITE`], so that the loop has no test of it (5 of 38
-/// instructions a group). With one sample a pixel the loop stays in the baseline lanes:
-/// eight pixels of a row a group left more lanes idle along small triangles than the wider
-/// lanes saved (default scene, one thread: 2 % fewer instructions, 1.6 % more time).
+/// instructions a group).
 #[inline(always)]
 fn resolve_lanes_for<const Z_BUFFER: bool>(args: LaneArgs<'_>, tile: &mut Tile<'_>) -> bool {
     match tile.samples {
-        1 => lanes::with_baseline(LaneLoop::<1, Z_BUFFER, true> { args, tile }),
-        2 => lanes::dispatch(LaneLoop::<2, Z_BUFFER, true> { args, tile }),
+        1 => lanes::dispatch(ResolveLanes::<1, Z_BUFFER, true> { args, tile }),
+        2 => lanes::dispatch(ResolveLanes::<2, Z_BUFFER, true> { args, tile }),
         4 => resolve_multisampled::<4, Z_BUFFER>(args, tile),
         8 => resolve_multisampled::<8, Z_BUFFER>(args, tile),
         16 => resolve_multisampled::<16, Z_BUFFER>(args, tile),
@@ -172,21 +171,24 @@ fn resolve_lanes_for<const Z_BUFFER: bool>(args: LaneArgs<'_>, tile: &mut Tile<'
 #[inline(always)]
 fn resolve_multisampled<const N: usize, const Z_BUFFER: bool>(args: LaneArgs<'_>, tile: &mut Tile<'_>) {
     if Z_BUFFER && !args.0.depth_may_leave_range() {
-        lanes::dispatch(LaneLoop::<N, true, false> { args, tile });
+        lanes::dispatch(ResolveLanes::<N, true, false> { args, tile });
     } else {
-        lanes::dispatch(LaneLoop::<N, Z_BUFFER, true> { args, tile });
+        lanes::dispatch(ResolveLanes::<N, Z_BUFFER, true> { args, tile });
     }
 }
 
 /// [`resolve_sample_visibility`]'s lane loop for `N` samples a pixel, run in the lanes
 /// [`lanes::dispatch`] picks: from `N = 8` the one that visits only each row's span
-/// ([`spans`]), else [`resolve_lanes`]. `Z_BUFFER` and `CLAMP` as there.
-struct LaneLoop<'a, 't, const N: usize, const Z_BUFFER: bool, const CLAMP: bool> {
+/// ([`spans`]), with one sample in lanes twice the baseline's the one over pairs of rows
+/// ([`pairs`]), else [`resolve_lanes`]. `Z_BUFFER` and `CLAMP` as there.
+struct ResolveLanes<'a, 't, const N: usize, const Z_BUFFER: bool, const CLAMP: bool> {
     args: LaneArgs<'a>,
     tile: &'a mut Tile<'t>,
 }
 
-impl<const N: usize, const Z_BUFFER: bool, const CLAMP: bool> lanes::LaneLoop for LaneLoop<'_, '_, N, Z_BUFFER, CLAMP> {
+impl<const N: usize, const Z_BUFFER: bool, const CLAMP: bool> lanes::LaneLoop
+    for ResolveLanes<'_, '_, N, Z_BUFFER, CLAMP>
+{
     #[inline(always)]
     fn run<E: EdgeLanes<W>, const W: usize>(self) {
         let Self { args, tile } = self;
@@ -195,7 +197,15 @@ impl<const N: usize, const Z_BUFFER: bool, const CLAMP: bool> lanes::LaneLoop fo
         }
         // A lane group of a border tile whose width is not a multiple of a group's pixels
         // can reach past the tile's pixels.
-        if (tile.rect.x1 - tile.rect.x0).is_multiple_of(pixels_per_group(W, N) as u32) {
+        let width = tile.rect.x1 - tile.rect.x0;
+        if N == 1 && W == 2 * LANES {
+            return if width.is_multiple_of(LANES as u32) {
+                pairs::resolve_row_pairs::<E, W, false, Z_BUFFER, CLAMP>(args, tile)
+            } else {
+                pairs::resolve_row_pairs::<E, W, true, Z_BUFFER, CLAMP>(args, tile)
+            };
+        }
+        if width.is_multiple_of(pixels_per_group(W, N) as u32) {
             resolve_lanes::<E, W, N, false, Z_BUFFER, CLAMP>(args, tile);
         } else {
             resolve_lanes::<E, W, N, true, Z_BUFFER, CLAMP>(args, tile);
@@ -207,6 +217,11 @@ impl<const N: usize, const Z_BUFFER: bool, const CLAMP: bool> lanes::LaneLoop fo
 /// or part of one).
 const fn pixels_per_group(w: usize, n: usize) -> usize {
     if w > n { w / n } else { 1 }
+}
+
+/// The groups of `w` lanes a pixel of `n` samples takes (one, or a power of two).
+const fn groups_per_pixel(w: usize, n: usize) -> usize {
+    if n > w { n / w } else { 1 }
 }
 
 /// [`resolve_sample_visibility`] over `rect` in lane groups of `W` lanes `E`, for a triangle
@@ -233,47 +248,48 @@ fn resolve_lanes<E, const W: usize, const N: usize, const PAST_TILE: bool, const
     E: EdgeLanes<W>,
 {
     let depth_mode = if Z_BUFFER { DepthMode::LESS_WRITE } else { depth_mode };
-    let (pixels_per_group, groups_per_pixel) = (pixels_per_group(W, N), (N / W).max(1));
+    let (group_pixels, pixel_groups) = (pixels_per_group(W, N), groups_per_pixel(W, N));
+    debug_assert!(tile.size.is_multiple_of(group_pixels as u32), "a row holds whole groups");
     let edges = tri.edges();
     let (lane_x, lane_edge) = lane_constants::<E, W, N>(&edges);
     // Groups start at multiples of a group's pixels from the tile's left edge, so they never
     // leave a row.
-    let x_start = rect.x0 - (rect.x0 - tile.rect.x0) % pixels_per_group as u32;
-    let group_step = per_edge(|i| E::splat((edges[i].dx * SUBPIXEL_ONE) as i32 * pixels_per_group as i32));
+    let x_start = rect.x0 - (rect.x0 - tile.rect.x0) % group_pixels as u32;
+    let group_step = per_edge(|i| E::splat((edges[i].dx * SUBPIXEL_ONE) as i32 * group_pixels as i32));
     // Edge values are kept less the fill rule's minimum, so that a lane is inside all three
     // edges iff none of them has its sign bit set; the depth plane takes them so too.
     let x1 = E::splat(tile.rect.x1 as i32 - 1);
     let depth = LaneDepth::of(tri);
     // A row's groups step its lanes right `steps` times; one step back by as much and down a
     // row starts the next row's lanes (exact integers, wrapping as the lanes do).
-    let steps = (rect.x1 - x_start).div_ceil(pixels_per_group as u32);
+    let steps = (rect.x1 - x_start).div_ceil(group_pixels as u32);
     let next_row = per_edge(|i| {
         let e = edges[i];
-        let back = e.dx * SUBPIXEL_ONE * pixels_per_group as i64 * i64::from(steps);
+        let back = e.dx * SUBPIXEL_ONE * group_pixels as i64 * i64::from(steps);
         E::splat((e.dy * SUBPIXEL_ONE - back) as i32)
     });
     let (cx, cy) = (pixel_centre(i64::from(x_start)), pixel_centre(i64::from(rect.y0)));
     let first_row = per_edge(|i| E::splat((edges[i].at(cx, cy) - edges[i].min) as i32));
     let mut lanes = lane_edge;
-    for lane in &mut lanes {
+    for lane in &mut lanes[..pixel_groups] {
         *lane = per_edge(|i| first_row[i] + lane[i]);
     }
     let mut row_offset = tile.offset(x_start, rect.y0) * N;
-    let row_len = steps as usize * groups_per_pixel * W;
+    let row_len = steps as usize * pixel_groups * W;
     for _ in rect.y0..rect.y1 {
         let mut xs = E::splat(x_start as i32) + lane_x;
         // The row's groups of depths and ids, sliced once: no bounds check per group.
         let row = row_offset..row_offset + row_len;
         let (depths, ids) = (tile.depth[row.clone()].as_chunks_mut().0, tile.visibility[row].as_chunks_mut().0);
         for (k, group) in depths.iter_mut().zip(ids).enumerate() {
-            // Group `k` is group `k mod groups_per_pixel` of its pixel (a power of two).
-            let e = &mut lanes[k % groups_per_pixel];
+            // Group `k` is group `k mod pixel_groups` of its pixel (a power of two).
+            let e = &mut lanes[k % pixel_groups];
             let mut outside = e[0] | e[1] | e[2];
             // A lane right of the tile's last pixel has a negative difference (and a group
             // holds whole pixels: only `N < W` comes here).
             if PAST_TILE {
                 outside = outside | (x1 - xs);
-                xs = xs + E::splat(pixels_per_group as i32);
+                xs = xs + E::splat(group_pixels as i32);
             }
             // No branch on coverage: along a small triangle's edges it is a coin toss,
             // and a lane group that misses costs less than a mispredicted jump
@@ -281,7 +297,7 @@ fn resolve_lanes<E, const W: usize, const N: usize, const PAST_TILE: bool, const
             resolve_group::<E, W, CLAMP>(e, outside, depth, group, (id, depth_mode));
             *e = per_edge(|i| e[i] + group_step[i]);
         }
-        for lane in &mut lanes[..groups_per_pixel] {
+        for lane in &mut lanes[..pixel_groups] {
             *lane = per_edge(|i| lane[i] + next_row[i]);
         }
         row_offset += tile.size as usize * N;
@@ -303,7 +319,7 @@ fn lane_constants<E: EdgeLanes<W>, const W: usize, const N: usize>(edges: &[Edge
     }
     let lane_x = E::from_array(lane_x);
     let mut lane_edge = [[E::splat(0); 3]; MAX_GROUPS_PER_PIXEL];
-    for (j, lane_edge) in lane_edge.iter_mut().enumerate().take((N / W).max(1)) {
+    for (j, lane_edge) in lane_edge.iter_mut().enumerate().take(groups_per_pixel(W, N)) {
         // The sub-pixel offset of each lane's sample from the first pixel's centre.
         let (mut xs, mut ys) = ([0; W], [0; W]);
         for k in 0..W {
@@ -318,7 +334,8 @@ fn lane_constants<E: EdgeLanes<W>, const W: usize, const N: usize>(edges: &[Edge
 }
 
 /// `[f(0), f(1), f(2)]`, a value per edge. Lane values are made so, not by `array::map`,
-/// which the compiler may leave out of line: compiled without the lanes' target features.
+/// whose loop the compiler left out of line in the AVX2 lane loops (compiled without the
+/// lanes' target features, a call per use); three calls of a small closure it inlines.
 #[inline(always)]
 fn per_edge<T>(f: impl Fn(usize) -> T) -> [T; 3] {
     [f(0), f(1), f(2)]
@@ -330,6 +347,7 @@ type LaneConstants<E> = (E, [[E; 3]; MAX_GROUPS_PER_PIXEL]);
 
 mod group;
 mod lanes;
+mod pairs;
 mod pixels;
 mod spans;
 #[cfg(test)]

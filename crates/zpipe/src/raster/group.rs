@@ -1,5 +1,6 @@
 //! The visibility of one lane group: its samples' depths from the triangle's plane, the
-//! depth test, and the depths and ids it leaves — in lanes of either width.
+//! depth test, and the depths and ids it leaves — in lanes of either width. (The
+//! instruction counts below are of the four SSE2 lanes, where they were measured.)
 
 use super::lanes::{DepthLanes, EdgeLanes};
 use crate::framebuffer::{MAX_TRIANGLE_ID, MIN_TRIANGLE_ID};

@@ -14,6 +14,8 @@ use std::ops::{Add, BitAnd, BitOr, Mul, Not, Sub};
 use wide::bytemuck::cast;
 use wide::{f32x4, i32x4};
 
+use super::LANES;
+
 /// `W` edge values (or pixel columns) in `i32` lanes, with wrapping arithmetic.
 pub(super) trait EdgeLanes<const W: usize>:
     Copy + Add<Output = Self> + Sub<Output = Self> + Mul<Output = Self> + BitOr<Output = Self>
@@ -49,10 +51,11 @@ pub(super) trait DepthLanes<const W: usize>:
     fn lt(self, other: Self) -> Self;
     /// `then` in the lanes of mask `self`, `otherwise` elsewhere.
     fn select(self, then: Self, otherwise: Self) -> Self;
-    /// x86's `maxps`: `self` where it is greater, else `other` (NaNs and equal zeros
-    /// included).
+    /// On x86 `maxps`: `self` where it is greater, else `other` (NaNs and equal zeros
+    /// included); elsewhere `wide`'s `fast_max`, which may differ there (`depth_less` and
+    /// `write_ids` rely on the x86 rule only under `cfg!(target_feature = "sse")`).
     fn max(self, other: Self) -> Self;
-    /// x86's `minps`: `self` where it is less, else `other`.
+    /// On x86 `minps`: `self` where it is less, else `other`; elsewhere `fast_min`.
     fn min(self, other: Self) -> Self;
 }
 
@@ -128,11 +131,8 @@ pub(super) trait LaneLoop {
     fn run<E: EdgeLanes<W>, const W: usize>(self);
 }
 
-/// The narrowest lanes: what [`dispatch`] runs where the CPU has no wider ones.
-pub(super) const BASELINE_LANES: usize = 4;
-
 /// Runs `lane_loop` in the widest lanes the CPU has: eight in one register compiled for
-/// AVX2 where it has AVX2, else [`BASELINE_LANES`] of SSE2. The same visibility either way.
+/// AVX2 where it has AVX2, else four of SSE2 ([`LANES`]). The same visibility either way.
 #[inline(always)]
 pub(super) fn dispatch<K: LaneLoop>(lane_loop: K) {
     #[cfg(target_arch = "x86_64")]
@@ -141,12 +141,102 @@ pub(super) fn dispatch<K: LaneLoop>(lane_loop: K) {
     with_baseline(lane_loop)
 }
 
-/// `lane_loop` in [`BASELINE_LANES`] lanes, out of line as each lane loop always was (one
+/// `lane_loop` in the baseline lanes ([`LANES`] of SSE2), out of line as each lane loop always was (one
 /// copy of it per variant, not one per caller).
 #[inline(never)]
 pub(super) fn with_baseline<K: LaneLoop>(lane_loop: K) {
-    lane_loop.run::<i32x4, BASELINE_LANES>();
+    lane_loop.run::<i32x4, LANES>();
 }
 
 #[cfg(target_arch = "x86_64")]
 mod avx2;
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Lanes in a group of the widest lanes.
+    const MAX_WIDTH: usize = 8;
+
+    /// Every operation of both lane traits on edge values `a`, `b` and depths `x`, `y`, eight
+    /// of each, taken `W` at a time: the bits of each result, a row of lanes per operation.
+    struct EveryOperation<'a> {
+        a: [i32; MAX_WIDTH],
+        b: [i32; MAX_WIDTH],
+        x: [f32; MAX_WIDTH],
+        y: [f32; MAX_WIDTH],
+        out: &'a mut Vec<[u32; MAX_WIDTH]>,
+    }
+
+    impl LaneLoop for EveryOperation<'_> {
+        #[inline(always)]
+        fn run<E: EdgeLanes<W>, const W: usize>(self) {
+            for part in 0..MAX_WIDTH / W {
+                let lanes = |v: &[i32; MAX_WIDTH]| E::from_array(std::array::from_fn(|k| v[part * W + k]));
+                let depths = |v: &[f32; MAX_WIDTH]| E::Depths::from_array(std::array::from_fn(|k| v[part * W + k]));
+                let (a, b, x, y) = (lanes(&self.a), lanes(&self.b), depths(&self.x), depths(&self.y));
+                let mask = x.lt(y);
+                let results = [
+                    (a + b).sign_mask(),
+                    (a - b).sign_mask(),
+                    (a * b).to_float(),
+                    (a | b).to_float(),
+                    a.to_float(),
+                    a.sign_mask(),
+                    x + y,
+                    x * y,
+                    x & mask,
+                    x | mask,
+                    !x,
+                    mask,
+                    mask.select(x, y),
+                    x.max(y),
+                    x.min(y),
+                    E::Depths::from_bits(y.to_bits()) + E::Depths::splat(0.5),
+                ];
+                self.out.resize(results.len(), [0; MAX_WIDTH]);
+                for (row, result) in self.out.iter_mut().zip(results) {
+                    row[part * W..][..W].copy_from_slice(&result.to_bits());
+                }
+            }
+        }
+    }
+
+    /// Zeros of both signs, NaNs, infinities, subnormals, integers past 2²⁴, and random
+    /// values of every size.
+    fn inputs() -> Vec<([i32; MAX_WIDTH], [f32; MAX_WIDTH])> {
+        let special_ints = [0, -1, 1, i32::MIN, i32::MAX, (1 << 24) + 1, -(1 << 30) - 3, 12345];
+        let special = [0.0, -0.0, f32::NAN, -f32::NAN, f32::INFINITY, -1e-40, f32::MIN_POSITIVE, 1.0];
+        let mut state = 0x9e37_79b9_u32;
+        let mut next = move || {
+            state ^= state << 13;
+            state ^= state >> 17;
+            state ^= state << 5;
+            state
+        };
+        let random = std::iter::repeat_with(move || {
+            let ints = std::array::from_fn(|_| next() as i32 >> (next() % 31));
+            let floats = std::array::from_fn(|_| f32::from_bits(next()));
+            (ints, floats)
+        });
+        std::iter::once((special_ints, special)).chain(random.take(2000)).collect()
+    }
+
+    /// The lanes `dispatch` picks (eight AVX2 ones on a CPU that has them) give the bits of
+    /// SSE2's four, operation by operation, so that no visibility depends on the CPU.
+    #[test]
+    fn dispatched_lanes_have_the_bits_of_the_baseline_lanes() {
+        #[cfg(target_arch = "x86_64")]
+        if !std::arch::is_x86_feature_detected!("avx2") {
+            eprintln!("this CPU runs the baseline lanes only: the AVX2 ones are not tested here");
+        }
+        let all = inputs();
+        for ((a, x), (b, y)) in all.iter().zip(all.iter().rev()) {
+            let (mut want, mut got) = (Vec::new(), Vec::new());
+            let (a, b, x, y) = (*a, *b, *x, *y);
+            with_baseline(EveryOperation { a, b, x, y, out: &mut want });
+            dispatch(EveryOperation { a, b, x, y, out: &mut got });
+            assert_eq!(want, got, "a = {a:?}, b = {b:?}, x = {x:?}, y = {y:?}");
+        }
+    }
+}

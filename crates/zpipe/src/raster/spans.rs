@@ -44,7 +44,7 @@ pub(super) fn resolve_spans<
     tile: &mut Tile<'_>,
 ) {
     let depth_mode = if Z_BUFFER { DepthMode::LESS_WRITE } else { depth_mode };
-    let groups_per_pixel = N / W;
+    let groups_per_pixel = super::groups_per_pixel(W, N);
     let edges = tri.edges();
     let (_, lane_edge) = lane_constants::<E, W, N>(&edges);
     let pixel_step = edges.map(|e| (e.dx * SUBPIXEL_ONE) as i32);
@@ -56,7 +56,7 @@ pub(super) fn resolve_spans<
     let pattern = SamplePattern::with_count(N as u32).expect("a pattern for every lane loop's sample count");
     let mut spans = RowSpans::new(&edges, first, pattern.offsets(), rect.x1 - rect.x0);
     let mut row_lanes = lane_edge;
-    for lane in &mut row_lanes {
+    for lane in &mut row_lanes[..groups_per_pixel] {
         *lane = per_edge(|i| E::splat(first[i]) + lane[i]);
     }
     let mut row_offset = tile.offset(rect.x0, rect.y0) * N;

@@ -65,8 +65,9 @@ fn the_newest_nearer_triangle_keeps_each_sample() {
     }
 }
 
-/// Border tiles 5 pixels wide: lane groups of several pixels (four or eight with one sample,
-/// two or four with two, two with four in eight lanes) reach past them, where the triangle goes on. Every pixel of the image right of x = 48 is
+/// Border tiles 5 pixels wide: lane groups of several pixels reach past them, where the
+/// triangle goes on (with one sample four pixels a row, in either lanes; with two, two or
+/// four; with four, two in eight lanes). Every pixel of the image right of x = 48 is
 /// covered, and the padding keeps its clear.
 #[test]
 fn lane_groups_past_a_border_tile_leave_its_padding_alone() {
@@ -117,7 +118,7 @@ fn lane_loop<const Z_BUFFER: bool, const CLAMP: bool>(args: LaneArgs<'_>, tile: 
         tile: &mut Tile<'_>,
         baseline: bool,
     ) {
-        let lane_loop = LaneLoop::<N, Z_BUFFER, CLAMP> { args, tile };
+        let lane_loop = ResolveLanes::<N, Z_BUFFER, CLAMP> { args, tile };
         if baseline { lanes::with_baseline(lane_loop) } else { lanes::dispatch(lane_loop) }
     }
     match tile.samples {
@@ -212,9 +213,9 @@ fn draw_all(
 }
 
 /// The lane loops in the widest lanes the CPU has (eight with AVX2, where a group holds two
-/// pixels at 4×, eight at 1×) and in the baseline four leave the sample-by-sample path's
-/// depths and ids, in every depth mode the lanes take and in border tiles five pixels wide
-/// (where groups reach past the tile), for every sample count.
+/// rows of four pixels at 1×, two pixels at 4×) and in the baseline four leave the
+/// sample-by-sample path's depths and ids, in every depth mode the lanes take and in border
+/// tiles five pixels wide (where groups reach past the tile), for every sample count.
 #[test]
 fn every_lane_width_matches_the_scalar_path_in_every_depth_mode() {
     let modes = [
