@@ -149,11 +149,14 @@ type LaneArgs<'a> = (&'a TriangleSetup, PixelRect, u32, DepthMode);
 
 /// [`resolve_lanes`] for the tile's sample count, if it has a lane loop; `Z_BUFFER` says the
 /// depth mode is [`DepthMode::LESS_WRITE`], so that the loop has no test of it (5 of 38
-/// instructions a group).
+/// instructions a group). With one sample a pixel the loop stays in the baseline lanes, a
+/// group of four pixels of a row: eight along a row left more lanes idle past small
+/// triangles' ends (default scene, one thread: 2 % fewer instructions, 1.6 % more time),
+/// and eight as two rows of four saved 3 % of the instructions and no time (BENCHMARKS.md).
 #[inline(always)]
 fn resolve_lanes_for<const Z_BUFFER: bool>(args: LaneArgs<'_>, tile: &mut Tile<'_>) -> bool {
     match tile.samples {
-        1 => lanes::dispatch(ResolveLanes::<1, Z_BUFFER, true> { args, tile }),
+        1 => lanes::with_baseline(ResolveLanes::<1, Z_BUFFER, true> { args, tile }),
         2 => lanes::dispatch(ResolveLanes::<2, Z_BUFFER, true> { args, tile }),
         4 => resolve_multisampled::<4, Z_BUFFER>(args, tile),
         8 => resolve_multisampled::<8, Z_BUFFER>(args, tile),
@@ -178,9 +181,8 @@ fn resolve_multisampled<const N: usize, const Z_BUFFER: bool>(args: LaneArgs<'_>
 }
 
 /// [`resolve_sample_visibility`]'s lane loop for `N` samples a pixel, run in the lanes
-/// [`lanes::dispatch`] picks: from `N = 8` the one that visits only each row's span
-/// ([`spans`]), with one sample in lanes twice the baseline's the one over pairs of rows
-/// ([`pairs`]), else [`resolve_lanes`]. `Z_BUFFER` and `CLAMP` as there.
+/// [`lanes::dispatch`] picks: from two groups a pixel the one that visits only each row's
+/// span ([`spans`]), else [`resolve_lanes`]. `Z_BUFFER` and `CLAMP` as there.
 struct ResolveLanes<'a, 't, const N: usize, const Z_BUFFER: bool, const CLAMP: bool> {
     args: LaneArgs<'a>,
     tile: &'a mut Tile<'t>,
@@ -192,20 +194,12 @@ impl<const N: usize, const Z_BUFFER: bool, const CLAMP: bool> lanes::LaneLoop
     #[inline(always)]
     fn run<E: EdgeLanes<W>, const W: usize>(self) {
         let Self { args, tile } = self;
-        if N >= spans::MIN_SAMPLES {
+        if spans::pays(W, N) {
             return spans::resolve_spans::<E, W, N, Z_BUFFER, CLAMP>(args, tile);
         }
         // A lane group of a border tile whose width is not a multiple of a group's pixels
         // can reach past the tile's pixels.
-        let width = tile.rect.x1 - tile.rect.x0;
-        if N == 1 && W == 2 * LANES {
-            return if width.is_multiple_of(LANES as u32) {
-                pairs::resolve_row_pairs::<E, W, false, Z_BUFFER, CLAMP>(args, tile)
-            } else {
-                pairs::resolve_row_pairs::<E, W, true, Z_BUFFER, CLAMP>(args, tile)
-            };
-        }
-        if width.is_multiple_of(pixels_per_group(W, N) as u32) {
+        if (tile.rect.x1 - tile.rect.x0).is_multiple_of(pixels_per_group(W, N) as u32) {
             resolve_lanes::<E, W, N, false, Z_BUFFER, CLAMP>(args, tile);
         } else {
             resolve_lanes::<E, W, N, true, Z_BUFFER, CLAMP>(args, tile);
@@ -347,7 +341,6 @@ type LaneConstants<E> = (E, [[E; 3]; MAX_GROUPS_PER_PIXEL]);
 
 mod group;
 mod lanes;
-mod pairs;
 mod pixels;
 mod spans;
 #[cfg(test)]

@@ -7,8 +7,8 @@
 //! error, so a span only ever errs towards visiting a group: the lanes' exact integers still
 //! decide every sample, and the result is [`super::resolve_lanes`]'s bit for bit.
 //!
-//! It pays where a pixel is two lane groups or more: 8× frames −9 % in time, 16× −16 %
-//! (interleaved runs, two threads; BENCHMARKS.md). At 4× it cuts 5 % of a frame's
+//! It pays where a pixel is two lane groups or more: in four lanes 8× frames −9 % in time,
+//! 16× −16 % (interleaved runs, two threads; BENCHMARKS.md). At 4× it cuts 5 % of a frame's
 //! instructions (47.8 → 45.4 M) but no time: a row's loop now ends after a different count
 //! each row, a mispredicted jump per row where the box's rows all had the same count, and
 //! a row with a span costs about 70 instructions more.
@@ -17,19 +17,23 @@ use wide::{f32x4, i32x4};
 
 use super::group::{LaneDepth, resolve_group};
 use super::lanes::EdgeLanes;
-use super::{LANES, LaneArgs, lane_constants, per_edge};
+use super::{LaneArgs, lane_constants, per_edge};
 use crate::fixed::{SUBPIXEL_ONE, pixel_centre};
 use crate::framebuffer::Tile;
 use crate::samples::SamplePattern;
 use crate::setup::Edge;
 use crate::state::DepthMode;
 
-/// The fewest samples per pixel for which [`resolve_spans`] is the lane loop: two groups of
-/// the narrowest lanes a pixel.
-pub(super) const MIN_SAMPLES: usize = 2 * LANES;
+/// Whether [`resolve_spans`] is the lane loop for `n` samples a pixel in groups of `w` lanes:
+/// from two groups a pixel. With one, a row's groups are its pixels and the spans cost more
+/// than they skip: 4× in four lanes (above), 8× in eight AVX2 lanes ×1.05 (one thread,
+/// 15 paired rounds; 46.26 M instructions a frame with spans, 48.57 M without).
+pub(super) const fn pays(w: usize, n: usize) -> bool {
+    n >= 2 * w
+}
 
-/// [`super::resolve_lanes`] for `N ≥ W` samples (a group of `W` lanes `E` or more per pixel;
-/// used from [`MIN_SAMPLES`]), visiting in each row only the pixels of its [`RowSpans`]: the
+/// [`super::resolve_lanes`] for `N ≥ 2 W` samples (two groups of `W` lanes `E` or more a
+/// pixel; see [`pays`]), visiting in each row only the pixels of its [`RowSpans`]: the
 /// lanes of a row's span start from the box's first pixel's values plus the span's start
 /// through the edges' slopes, the same integers as the steps to it.
 #[inline(always)]

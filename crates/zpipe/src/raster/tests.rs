@@ -66,8 +66,8 @@ fn the_newest_nearer_triangle_keeps_each_sample() {
 }
 
 /// Border tiles 5 pixels wide: lane groups of several pixels reach past them, where the
-/// triangle goes on (with one sample four pixels a row, in either lanes; with two, two or
-/// four; with four, two in eight lanes). Every pixel of the image right of x = 48 is
+/// triangle goes on (with one sample four pixels; with two, two, or four in eight lanes;
+/// with four, two in eight lanes). Every pixel of the image right of x = 48 is
 /// covered, and the padding keeps its clear.
 #[test]
 fn lane_groups_past_a_border_tile_leave_its_padding_alone() {
@@ -213,7 +213,7 @@ fn draw_all(
 }
 
 /// The lane loops in the widest lanes the CPU has (eight with AVX2, where a group holds two
-/// rows of four pixels at 1×, two pixels at 4×) and in the baseline four leave the
+/// pixels at 4×; at 1× eight, which only the tests run) and in the baseline four leave the
 /// sample-by-sample path's depths and ids, in every depth mode the lanes take and in border
 /// tiles five pixels wide (where groups reach past the tile), for every sample count.
 #[test]
