@@ -29,6 +29,8 @@
 //! window space (y up), and image row 0 at the top.
 
 pub mod animation;
+#[cfg(target_arch = "x86_64")]
+mod avx2;
 pub mod bin;
 pub mod budget;
 pub mod camera;

@@ -16,15 +16,15 @@ use std::ops::{Add, BitAnd, BitOr, Mul, Not, Sub};
 use wide::bytemuck::cast;
 
 use super::{DepthLanes, EdgeLanes, LaneLoop, SIGN_SHIFT, with_baseline};
+use crate::avx2::{available, avx2, binary};
 
 /// The lanes of a group.
 const WIDTH: usize = 8;
 
-/// Runs `lane_loop` in AVX2 lanes if the CPU has them (a load of a flag the standard
-/// library sets at its first check), else in the baseline lanes.
+/// Runs `lane_loop` in AVX2 lanes if the CPU has them, else in the baseline lanes.
 #[inline(always)]
 pub(super) fn dispatch<K: LaneLoop>(lane_loop: K) {
-    if std::arch::is_x86_feature_detected!("avx2") {
+    if available() {
         // SAFETY: the CPU has AVX2, the only target feature `with_avx2` enables.
         unsafe { with_avx2(lane_loop) }
     } else {
@@ -46,27 +46,6 @@ struct Avx2Edges(__m256i);
 /// Eight depths, or the bits of eight ids, in a 256-bit register.
 #[derive(Clone, Copy)]
 struct Avx2Depths(__m256);
-
-/// Runs an AVX2 intrinsic.
-macro_rules! avx2 {
-    ($e:expr) => {
-        // SAFETY: the lanes exist only within `with_avx2` (their types are private to this
-        // module, and nothing here returns one out of it), on a CPU with AVX2.
-        unsafe { $e }
-    };
-}
-
-macro_rules! binary {
-    ($lanes:ident, $trait:ident, $method:ident, $intrinsic:ident) => {
-        impl $trait for $lanes {
-            type Output = Self;
-            #[inline(always)]
-            fn $method(self, o: Self) -> Self {
-                Self(avx2!($intrinsic(self.0, o.0)))
-            }
-        }
-    };
-}
 
 binary!(Avx2Edges, Add, add, _mm256_add_epi32);
 binary!(Avx2Edges, Sub, sub, _mm256_sub_epi32);

@@ -94,7 +94,7 @@ pub fn dispatch<K: LaneKernel>(kernel: K) -> K::Output {
 #[must_use]
 pub fn dispatched_lanes() -> &'static str {
     #[cfg(target_arch = "x86_64")]
-    return if avx2::available() { "avx2" } else { "sse2" };
+    return if crate::avx2::available() { "avx2" } else { "sse2" };
     #[cfg(not(target_arch = "x86_64"))]
     "portable"
 }

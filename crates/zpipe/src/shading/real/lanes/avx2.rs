@@ -18,6 +18,7 @@ use wide::bytemuck::cast;
 use wide::f32x8;
 
 use super::{LaneKernel, Lanes};
+use crate::avx2::{available, avx2, binary};
 use crate::shading::real::{EXPONENT_BIAS, LANES, MANTISSA_BITS, MANTISSA_MASK, ONE_BITS, Real};
 
 /// Runs `kernel` in [`Avx2Lanes`] compiled for AVX2 if the CPU has it (a load of a flag
@@ -32,11 +33,6 @@ pub(super) fn dispatch<K: LaneKernel>(kernel: K) -> K::Output {
     }
 }
 
-/// Whether [`dispatch`] runs kernels in AVX2 lanes.
-pub(super) fn available() -> bool {
-    std::arch::is_x86_feature_detected!("avx2")
-}
-
 /// The only place an [`Avx2Lanes`] comes to exist: the kernel's lane values are made and
 /// used inside it (its code is inlined here, `#[inline(always)]` throughout).
 #[target_feature(enable = "avx2")]
@@ -48,31 +44,10 @@ fn with_avx2<K: LaneKernel>(kernel: K) -> K::Output {
 #[derive(Clone, Copy)]
 struct Avx2Lanes(__m256);
 
-/// Runs an AVX2 intrinsic.
-macro_rules! avx2 {
-    ($e:expr) => {
-        // SAFETY: an `Avx2Lanes` exists only within `with_avx2` (the type is private to
-        // this module, and nothing here returns one out of it), on a CPU with AVX2.
-        unsafe { $e }
-    };
-}
-
-macro_rules! binary {
-    ($trait:ident, $method:ident, $intrinsic:ident) => {
-        impl $trait for Avx2Lanes {
-            type Output = Self;
-            #[inline(always)]
-            fn $method(self, o: Self) -> Self {
-                Self(avx2!($intrinsic(self.0, o.0)))
-            }
-        }
-    };
-}
-
-binary!(Add, add, _mm256_add_ps);
-binary!(Sub, sub, _mm256_sub_ps);
-binary!(Mul, mul, _mm256_mul_ps);
-binary!(Div, div, _mm256_div_ps);
+binary!(Avx2Lanes, Add, add, _mm256_add_ps);
+binary!(Avx2Lanes, Sub, sub, _mm256_sub_ps);
+binary!(Avx2Lanes, Mul, mul, _mm256_mul_ps);
+binary!(Avx2Lanes, Div, div, _mm256_div_ps);
 
 impl Real for Avx2Lanes {
     #[inline(always)]
