@@ -135,7 +135,7 @@ fn json_reports_one_object_with_the_documented_fields() {
     assert_eq!(report["frames"], 3);
     assert_eq!(report["triangles"], 3968);
     assert_eq!(report["output"], "output.png");
-    assert!(["avx2", "sse2", "portable"].contains(&report["lanes"].as_str().unwrap()), "{stdout}");
+    assert!(["avx512", "avx2", "sse2", "portable"].contains(&report["lanes"].as_str().unwrap()), "{stdout}");
     assert!(report["min_ms"].as_f64() <= report["median_ms"].as_f64());
     // Radius 3/√3 seen from distance 10 at 45°: about 6.7 pixels in a 32-pixel-high image.
     assert!(report["covered_pixels"].as_u64().unwrap() > 100, "the fitted sphere fills the middle");

@@ -29,8 +29,6 @@
 //! window space (y up), and image row 0 at the top.
 
 pub mod animation;
-#[cfg(target_arch = "x86_64")]
-mod avx2;
 pub mod bin;
 pub mod budget;
 pub mod camera;
@@ -53,6 +51,8 @@ pub mod setup;
 pub mod shader;
 pub mod shading;
 pub mod shapes;
+#[cfg(target_arch = "x86_64")]
+mod simd;
 pub mod state;
 pub mod texture;
 pub mod transform;

@@ -151,7 +151,7 @@ pub trait Shader: Sync {
     fn fragment(&self, fragment: &Fragment<Self::Varyings>) -> Option<Vec3>;
 
     /// Fragment processing for many fragments at once: `colors[i]` for `fragments[i]`. The
-    /// pipeline passes batches of up to [`crate::shading::real::LANES`]; a shader can override
+    /// pipeline passes batches of up to [`crate::shading::real::MAX_LANES`]; a shader can override
     /// this with SIMD code that gives the same results as [`Shader::fragment`]. A discarded
     /// fragment leaves its colour as it was.
     fn fragments(&self, fragments: &[Fragment<Self::Varyings>], colors: &mut [Vec3]) {

@@ -31,7 +31,7 @@ pub use maps::{
 pub use textured::{Textured, TexturedPoint, TexturedSurface};
 pub use wireframe::{EDGE_WIDTH, WireVertex, Wireframe, wire_vertex_buffer};
 
-use self::real::{LANES, LaneKernel, Lanes, Real, V3};
+use self::real::{LaneKernel, Lanes, Real, V3};
 use crate::mesh::{FlatVertex, Vertex};
 use crate::shader::{ClipVertex, Flat, Fragment, Shader, Varyings};
 
@@ -130,8 +130,8 @@ impl<S: Surface> Shader for PerPixel<S> {
         Some(self.surface.shade(V3::from(p.position), normal).saturate().into())
     }
 
-    /// Eight pixels at a time, in the best [`Lanes`] the CPU has; the same bits as
-    /// [`PerPixel::fragment`] per pixel.
+    /// Eight or sixteen pixels at a time, in the best [`Lanes`] the CPU has; the same bits
+    /// as [`PerPixel::fragment`] per pixel.
     fn fragments(&self, fragments: &[Fragment<SurfacePoint>], colors: &mut [Vec3]) {
         real::dispatch(PixelBatch { surface: &self.surface, fragments, colors });
     }
@@ -149,15 +149,15 @@ impl<S: Surface> LaneKernel for PixelBatch<'_, S> {
 
     #[inline(always)]
     fn run<L: Lanes>(self) {
-        let ((full, rest), (out, rest_out)) =
-            (self.fragments.as_chunks::<LANES>(), self.colors.as_chunks_mut::<LANES>());
-        for (batch, out) in full.iter().zip(out) {
+        let (mut full, mut out) = (self.fragments.chunks_exact(L::WIDTH), self.colors.chunks_exact_mut(L::WIDTH));
+        for (batch, out) in (&mut full).zip(&mut out) {
             let (p, n) = V3::<L>::gather_pairs(batch, |f| {
                 let (p, n) = (f.varyings.position, f.varyings.normal);
                 [p.x, p.y, p.z, n.x, n.y, n.z]
             });
             shade_pixels(self.surface, p, n).scatter_lanes(out);
         }
+        let (rest, rest_out) = (full.remainder(), out.into_remainder());
         if !rest.is_empty() {
             let (p, n) = (V3::<L>::gather(rest, |f| f.varyings.position), V3::gather(rest, |f| f.varyings.normal));
             shade_pixels(self.surface, p, n).scatter(rest_out);

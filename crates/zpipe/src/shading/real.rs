@@ -1,8 +1,9 @@
-//! Numbers that are one value or eight at once.
+//! Numbers that are one value or many at once.
 //!
 //! A shading function is written once, generic over [`Real`], and runs on one `f32` (per
-//! vertex, per triangle) or on eight pixels at a time in [`Lanes`] (`wide::f32x8`, or AVX2
-//! registers where the CPU has them: [`dispatch`]). All use the same
+//! vertex, per triangle) or on many pixels at a time in [`Lanes`] (eight in `wide::f32x8` or
+//! an AVX2 register, sixteen in an AVX-512 register, the best the CPU has: [`dispatch`]).
+//! All use the same
 //! operations in the same order, each exactly rounded (IEEE add, multiply, divide, square
 //! root, compare), so a lane of the SIMD result has the same bits as the scalar result. That
 //! includes [`pow`]: the C library's `powf` is neither vectorised nor cheap, and its slow path
@@ -15,11 +16,12 @@ use std::ops::{Add, Mul, Sub};
 
 use wide::{f32x8, i32x8};
 
-pub use lanes::{LaneKernel, Lanes, dispatch, dispatched_lanes};
+pub use lanes::{LaneKernel, Lanes, MAX_QUADS, dispatch, dispatched_lanes};
 pub use v3::V3;
 
-/// Lanes processed at once by the SIMD shaders.
-pub const LANES: usize = 8;
+/// The most lanes any [`Lanes`] type has (AVX-512's sixteen), and so the most fragments the
+/// pipeline hands a shader at once: a multiple of every lane type's width.
+pub const MAX_LANES: usize = 16;
 
 /// A number, or several processed in lock step.
 pub trait Real:
@@ -273,7 +275,7 @@ mod tests {
 
     #[test]
     fn every_lane_has_the_bits_of_the_scalar_result() {
-        let xs: [f32; LANES] = [0.0, 1e-30, 0.3, 0.55, 0.7, 0.9, 0.999_99, 1.0];
+        let xs: [f32; 8] = [0.0, 1e-30, 0.3, 0.55, 0.7, 0.9, 0.999_99, 1.0];
         let wide_pow = pow(f32x8::from(xs), f32x8::splat(150.0));
         let wide_log = log2(f32x8::from(xs.map(|x| x + 0.5)));
         let wide_exp = exp2(f32x8::from(xs.map(|x| x * 40.0 - 30.0)));

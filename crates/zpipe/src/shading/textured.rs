@@ -2,10 +2,10 @@
 //! coordinate, its screen-space derivatives (for the mip level) and the tangent frame.
 //!
 //! Texture fetches are scalar (a gather, which eight SIMD lanes cannot do faster than eight
-//! scalar loads); the lighting after them runs eight pixels at a time ([`lit_many`]), in
+//! scalar loads); the lighting after them runs a batch of pixels at a time ([`lit_many`]), in
 //! the best [`Lanes`] the CPU has.
 
-use super::real::{self, LANES, LaneKernel, Lanes, V3};
+use super::real::{self, LaneKernel, Lanes, MAX_LANES, V3};
 use super::{BlinnPhong, Spaces, clamp01};
 use crate::mesh::TexturedVertex;
 use crate::shader::{ClipVertex, Fragment, Shader, Varyings};
@@ -77,13 +77,13 @@ pub trait TexturedSurface: Sync {
     fn shade(&self, point: &TexturedPoint) -> Vec3;
 
     /// [`TexturedSurface::shade`] for many points: `colors[i]` for `points[i]`. An override
-    /// (fetch texels one by one, light eight at a time) must give the same bits.
+    /// (fetch texels one by one, light a batch at a time) must give the same bits.
     fn shade_many(&self, points: &[TexturedPoint], colors: &mut [Vec3]) {
         points.iter().zip(colors).for_each(|(p, c)| *c = self.shade(p));
     }
 }
 
-/// Blinn-Phong for many points at once, eight lanes at a time: `colors[i]` is
+/// Blinn-Phong for many points at once, a batch of lanes at a time: `colors[i]` is
 /// `lighting.shade_with_kd` of `inputs(points[i])` = (position, unit normal, kd), with the
 /// bits of the scalar call.
 pub(super) fn lit_many(
@@ -92,19 +92,19 @@ pub(super) fn lit_many(
     inputs: impl Fn(&TexturedPoint) -> (Vec3, Vec3, Vec3),
     colors: &mut [Vec3],
 ) {
-    for (batch, out) in points.chunks(LANES).zip(colors.chunks_mut(LANES)) {
-        let (mut positions, mut normals, mut kds) = ([Vec3::ZERO; LANES], [Vec3::ZERO; LANES], [Vec3::ZERO; LANES]);
+    for (batch, out) in points.chunks(MAX_LANES).zip(colors.chunks_mut(MAX_LANES)) {
+        let mut columns = [[Vec3::ZERO; MAX_LANES]; 3];
         for (i, p) in batch.iter().enumerate() {
-            (positions[i], normals[i], kds[i]) = inputs(p);
+            (columns[0][i], columns[1][i], columns[2][i]) = inputs(p);
         }
-        real::dispatch(LitBatch { lighting, inputs: [&positions, &normals, &kds], out });
+        real::dispatch(LitBatch { lighting, inputs: &columns, out });
     }
 }
 
 /// One batch of [`lit_many`] in some lanes: the positions, normals and kds in, colours out.
 struct LitBatch<'a> {
     lighting: &'a BlinnPhong,
-    inputs: [&'a [Vec3; LANES]; 3],
+    inputs: &'a [[Vec3; MAX_LANES]; 3],
     out: &'a mut [Vec3],
 }
 
@@ -113,8 +113,12 @@ impl LaneKernel for LitBatch<'_> {
 
     #[inline(always)]
     fn run<L: Lanes>(self) {
-        let [p, n, kd] = self.inputs.map(|v| V3::<L>::gather(v, |&v| v));
-        self.lighting.shade_with_kd(p, n, kd).scatter(self.out);
+        for (k, out) in self.out.chunks_mut(L::WIDTH).enumerate() {
+            let gather = |v: &[Vec3; MAX_LANES]| V3::<L>::gather(&v[k * L::WIDTH..], |&v| v);
+            let [p, n, kd] = self.inputs;
+            let (p, n, kd) = (gather(p), gather(n), gather(kd));
+            self.lighting.shade_with_kd(p, n, kd).scatter(out);
+        }
     }
 }
 
@@ -161,10 +165,10 @@ impl<S: TexturedSurface> Shader for Textured<S> {
         Some(clamp01(self.surface.shade(&surface_point(f))))
     }
 
-    /// Up to [`LANES`] fragments; the same bits as [`Textured::fragment`] per fragment.
+    /// A batch of lanes at a time; the same bits as [`Textured::fragment`] per fragment.
     fn fragments(&self, fragments: &[Fragment<TexturedPoint>], colors: &mut [Vec3]) {
-        let mut points = [surface_point(&fragments[0]); LANES];
-        for (batch, out) in fragments.chunks(LANES).zip(colors.chunks_mut(LANES)) {
+        let mut points = [surface_point(&fragments[0]); MAX_LANES];
+        for (batch, out) in fragments.chunks(MAX_LANES).zip(colors.chunks_mut(MAX_LANES)) {
             batch.iter().zip(&mut points).for_each(|(f, p)| *p = surface_point(f));
             self.surface.shade_many(&points[..batch.len()], out);
             out.iter_mut().for_each(|c| *c = clamp01(*c));

@@ -7,7 +7,7 @@
 use glam::Vec3;
 
 use crate::shader::{Fragment, Shader, Varyings};
-use crate::shading::real::LANES;
+use crate::shading::real::MAX_LANES;
 
 /// Fragments on their way to the shader `shader(draw)`.
 pub(super) struct Queue<V, D> {
@@ -40,7 +40,9 @@ impl<V: Varyings, D> Queue<V, D> {
     {
         let b = match &mut self.batches[kind as usize] {
             Some(b) => b,
-            batch => batch.insert(Batch { draw, fragments: [first(); LANES], targets: [(0, 0); LANES], len: 0 }),
+            batch => {
+                batch.insert(Batch { draw, fragments: [first(); MAX_LANES], targets: [(0, 0); MAX_LANES], len: 0 })
+            }
         };
         if b.draw != draw {
             self.shaded += b.flush((self.shader)(b.draw), colors, kind);
@@ -62,12 +64,12 @@ impl<V: Varyings, D> Queue<V, D> {
     }
 }
 
-/// Fragments waiting to be shaded together: same draw, up to [`LANES`] of them, each with the
+/// Fragments waiting to be shaded together: same draw, up to [`MAX_LANES`] of them, each with the
 /// pixel it is for and the samples of that pixel it colours.
 pub(super) struct Batch<V> {
     draw: u32,
-    fragments: [Fragment<V>; LANES],
-    targets: [Target; LANES],
+    fragments: [Fragment<V>; MAX_LANES],
+    targets: [Target; MAX_LANES],
     len: usize,
 }
 
@@ -95,7 +97,7 @@ impl<V: Varyings> Batch<V> {
         colors: &mut Colors<'_, N>,
         kind: Kind,
     ) -> u64 {
-        let shaded = if self.len == LANES { self.flush(shader(self.draw), colors, kind) } else { 0 };
+        let shaded = if self.len == MAX_LANES { self.flush(shader(self.draw), colors, kind) } else { 0 };
         (self.fragments[self.len], self.targets[self.len]) = (fragment, target);
         self.len += 1;
         shaded
@@ -111,7 +113,7 @@ impl<V: Varyings> Batch<V> {
         colors: &mut Colors<'_, N>,
         kind: Kind,
     ) -> u64 {
-        let mut shaded = [Vec3::ZERO; LANES];
+        let mut shaded = [Vec3::ZERO; MAX_LANES];
         shader.fragments(&self.fragments[..self.len], &mut shaded[..self.len]);
         self.targets[..self.len].iter().zip(&shaded).for_each(|(&t, &c)| colors.write(t, c, kind));
         std::mem::take(&mut self.len) as u64

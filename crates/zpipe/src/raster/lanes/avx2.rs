@@ -16,7 +16,7 @@ use std::ops::{Add, BitAnd, BitOr, Mul, Not, Sub};
 use wide::bytemuck::cast;
 
 use super::{DepthLanes, EdgeLanes, LaneLoop, SIGN_SHIFT, with_baseline};
-use crate::avx2::{available, avx2, binary};
+use crate::simd::{binary, has_avx2, intrinsic};
 
 /// The lanes of a group.
 const WIDTH: usize = 8;
@@ -24,7 +24,7 @@ const WIDTH: usize = 8;
 /// Runs `lane_loop` in AVX2 lanes if the CPU has them, else in the baseline lanes.
 #[inline(always)]
 pub(super) fn dispatch<K: LaneLoop>(lane_loop: K) {
-    if available() {
+    if has_avx2() {
         // SAFETY: the CPU has AVX2, the only target feature `with_avx2` enables.
         unsafe { with_avx2(lane_loop) }
     } else {
@@ -60,7 +60,7 @@ impl Not for Avx2Depths {
     type Output = Self;
     #[inline(always)]
     fn not(self) -> Self {
-        Self(avx2!(_mm256_xor_ps(self.0, _mm256_castsi256_ps(_mm256_set1_epi32(-1)))))
+        Self(intrinsic!(_mm256_xor_ps(self.0, _mm256_castsi256_ps(_mm256_set1_epi32(-1)))))
     }
 }
 
@@ -68,7 +68,7 @@ impl EdgeLanes<WIDTH> for Avx2Edges {
     type Depths = Avx2Depths;
     #[inline(always)]
     fn splat(v: i32) -> Self {
-        Self(avx2!(_mm256_set1_epi32(v)))
+        Self(intrinsic!(_mm256_set1_epi32(v)))
     }
     #[inline(always)]
     fn from_array(values: [i32; WIDTH]) -> Self {
@@ -76,18 +76,18 @@ impl EdgeLanes<WIDTH> for Avx2Edges {
     }
     #[inline(always)]
     fn sign_mask(self) -> Avx2Depths {
-        Avx2Depths(avx2!(_mm256_castsi256_ps(_mm256_srai_epi32::<{ SIGN_SHIFT as i32 }>(self.0))))
+        Avx2Depths(intrinsic!(_mm256_castsi256_ps(_mm256_srai_epi32::<{ SIGN_SHIFT as i32 }>(self.0))))
     }
     #[inline(always)]
     fn to_float(self) -> Avx2Depths {
-        Avx2Depths(avx2!(_mm256_cvtepi32_ps(self.0)))
+        Avx2Depths(intrinsic!(_mm256_cvtepi32_ps(self.0)))
     }
 }
 
 impl DepthLanes<WIDTH> for Avx2Depths {
     #[inline(always)]
     fn splat(v: f32) -> Self {
-        Self(avx2!(_mm256_set1_ps(v)))
+        Self(intrinsic!(_mm256_set1_ps(v)))
     }
     #[inline(always)]
     fn from_array(values: [f32; WIDTH]) -> Self {
@@ -107,19 +107,19 @@ impl DepthLanes<WIDTH> for Avx2Depths {
     }
     #[inline(always)]
     fn lt(self, other: Self) -> Self {
-        Self(avx2!(_mm256_cmp_ps::<_CMP_LT_OQ>(self.0, other.0)))
+        Self(intrinsic!(_mm256_cmp_ps::<_CMP_LT_OQ>(self.0, other.0)))
     }
     /// `blendv` takes a lane's sign bit only: the same as SSE2's bitwise select for masks.
     #[inline(always)]
     fn select(self, then: Self, otherwise: Self) -> Self {
-        Self(avx2!(_mm256_blendv_ps(otherwise.0, then.0, self.0)))
+        Self(intrinsic!(_mm256_blendv_ps(otherwise.0, then.0, self.0)))
     }
     #[inline(always)]
     fn max(self, other: Self) -> Self {
-        Self(avx2!(_mm256_max_ps(self.0, other.0)))
+        Self(intrinsic!(_mm256_max_ps(self.0, other.0)))
     }
     #[inline(always)]
     fn min(self, other: Self) -> Self {
-        Self(avx2!(_mm256_min_ps(self.0, other.0)))
+        Self(intrinsic!(_mm256_min_ps(self.0, other.0)))
     }
 }
