@@ -209,6 +209,42 @@ mod tests {
         std::iter::once(special).chain(random.take(2000))
     }
 
+    /// A batch into lanes and back: whether every float reached its lane (`gather_pairs`,
+    /// read back with `store`) and its item again (`scatter_lanes`). The lane types share
+    /// that code, so it is checked against the items, not against another lane type.
+    struct RoundTrip;
+
+    impl LaneKernel for RoundTrip {
+        type Output = bool;
+
+        #[inline(always)]
+        fn run<L: Lanes>(self) -> bool {
+            let items: Vec<[f32; 6]> = (0..L::WIDTH).map(|i| std::array::from_fn(|k| (10 * i + k) as f32)).collect();
+            let (p, n) = V3::<L>::gather_pairs(&items, |&item| item);
+            let mut lanes = [[0.0; MAX_LANES]; 6];
+            for (lane, v) in lanes.iter_mut().zip([p.x, p.y, p.z, n.x, n.y, n.z]) {
+                v.store(lane);
+            }
+            let gathered = items.iter().enumerate().all(|(i, item)| (0..6).all(|k| lanes[k][i] == item[k]));
+            let (mut positions, mut normals) = (vec![Vec3::ZERO; L::WIDTH], vec![Vec3::ZERO; L::WIDTH]);
+            p.scatter_lanes(&mut positions);
+            n.scatter_lanes(&mut normals);
+            let scattered = items
+                .iter()
+                .zip(positions.iter().zip(&normals))
+                .all(|(item, (p, n))| (*p, *n) == (Vec3::from_slice(&item[..3]), Vec3::from_slice(&item[3..])));
+            gathered && scattered
+        }
+    }
+
+    #[test]
+    #[cfg(target_arch = "x86_64")]
+    fn a_batch_goes_into_every_lane_type_and_back_unchanged() {
+        assert!(RoundTrip.run::<f32x8>(), "sse2");
+        assert!(avx2::dispatch(RoundTrip), "avx2 (or sse2 without it)");
+        assert!(avx512::dispatch(RoundTrip), "avx512 (or the next best without it)");
+    }
+
     /// The bits of a lane, every NaN as one: an operation on two NaNs returns one of them,
     /// which one depending on the operand order the compiler picks for an operation that
     /// commutes, so that only the sign of a NaN may differ between lane types (and no pixel:
