@@ -4,7 +4,7 @@ use std::ops::{Add, Mul, Sub};
 
 use wide::f32x4;
 
-use super::{Lanes, MAX_LANES, Real};
+use super::{Lanes, MAX_LANES, MAX_QUADS, Real};
 
 /// A 3-vector of [`Real`]s: one point or direction, or a lane's worth of them.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -153,6 +153,9 @@ impl<L: Lanes> V3<L> {
         quad(3);
     }
 }
+
+// `gather_pairs` and `scatter_lanes` write out four quads, the widest lanes' number.
+const _: () = assert!(MAX_QUADS == 4, "four quads written out");
 
 /// The six floats `f(item)` of four items as six columns of four: the first four of each
 /// item and the last two (with two zeros) transposed, straight from the registers they are
